@@ -34,6 +34,9 @@ pub struct CalibrateArgs {
     /// Skip the verification run at the recalibrated 53° solution.
     #[arg(long)]
     no_verify: bool,
+    /// Multiply every run's surface energy K by this (investigation: 0 = no cohesion).
+    #[arg(long, default_value_t = 1.0)]
+    surface_energy_factor: f64,
 }
 
 /// Run, write results.csv, parity.svg, summary.md; print the summary.
@@ -69,14 +72,17 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
             progress: true,
         },
         verify: !args.no_verify,
+        surface_energy_factor: args.surface_energy_factor,
     })?;
     let md = format!(
-        "# sandfish calibrate --design paper --scale {} --seeds {} --seed-subset {} --jobs {}\n\n\
+        "# sandfish calibrate --design paper --scale {} --seeds {} --seed-subset {} --jobs {} \
+         --surface-energy-factor {}\n\n\
          Wall time of this invocation: {:.0} s (runs found in {}/runs were not recomputed).\n\n{}",
         preset.name,
         args.seeds,
         args.seed_subset,
         args.jobs,
+        args.surface_energy_factor,
         started.elapsed().as_secs_f64(),
         args.out.display(),
         outcome.markdown(&preset)

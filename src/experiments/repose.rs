@@ -293,12 +293,14 @@ impl ReposePreset {
         }
     }
 
-    /// `quick`: k = 3 (3/6/9 mm spheres, ≈ 390 of them), step at 0.4 of the stability bound (at
-    /// 0.8 small caged spheres spin up; docs/repose.md), 4 measurement sectors.
+    /// `quick`: k = 2.5 (2.5/5/7.5 mm spheres, ≈ 680 of them), step at 0.4 of the stability
+    /// bound (at 0.8 small caged spheres spin up; docs/repose.md), 4 measurement sectors. k = 3
+    /// (≈ 390 spheres, 5 grains across the tube) was too coarse: without cohesion the Table 9
+    /// column stood and PB run 8 spread to a 2-grain layer (docs/repose.md, "Scales").
     pub fn quick() -> Self {
         ReposePreset {
             sectors: 4,
-            ..Self::apparatus("quick", 3.0, TimeStepRule::StabilityFraction(0.4))
+            ..Self::apparatus("quick", 2.5, TimeStepRule::StabilityFraction(0.4))
         }
     }
 

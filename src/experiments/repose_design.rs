@@ -566,6 +566,10 @@ pub struct CalibrateConfig {
     pub runner: RunnerOptions,
     /// Also run the verification at the inverse-calibration solution (seed 1..=seeds).
     pub verify: bool,
+    /// Every run's surface energy K × this (1: the paper's values). An investigation switch
+    /// (docs/repose.md, "Results and investigation"): 0 runs the 46 sets without cohesion, to
+    /// separate the frictional response from the JKR one. The tables show the scaled K.
+    pub surface_energy_factor: f64,
 }
 
 /// Everything the 46-run comparison produced.
@@ -589,8 +593,19 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
     if config.seeds == 0 {
         return Err(SandfishError::invalid("calibrate.seeds", 0, ">= 1"));
     }
+    let k_factor = config.surface_energy_factor;
+    if !(k_factor.is_finite() && k_factor >= 0.0) {
+        return Err(SandfishError::invalid(
+            "calibrate.surface_energy_factor",
+            k_factor,
+            "finite and >= 0",
+        ));
+    }
     let mut design = paper_design()?;
     design.push(table9_run());
+    for run in &mut design {
+        run.factors.surface_energy_j_m2 *= k_factor;
+    }
     // Task order: the Table 9 set at every seed first (the headline number), then seed 1 of
     // every design run, then the other seeds of the subset; an interrupted run keeps the most
     // useful part.
@@ -624,8 +639,9 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
     let mut verification = None;
     if config.verify
         && let Ok(rc) = &recalibration
-        && let Some(factors) = rc.verification_factors()
+        && let Some(mut factors) = rc.verification_factors()
     {
+        factors.surface_energy_j_m2 *= k_factor;
         let run = DesignRun {
             id: "verify".into(),
             table: "verify".into(),

@@ -28,6 +28,7 @@ pub fn section() -> Result<Section> {
             progress: true,
         },
         verify: true,
+        surface_energy_factor: 1.0,
     })?;
     let mut md = format!(
         "The paper's 46 calibration parameter sets (Tables 5, 7, 8; the factors a table does not \
