@@ -87,7 +87,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
     )?;
     write_atomically(
         &args.out.join("parity.svg"),
-        parity_plot(&outcome.summaries, preset.name)
+        parity_plot(&outcome.summaries, &preset.name)
             .to_svg()
             .as_bytes(),
     )?;

@@ -5,7 +5,9 @@
 //! - [`repose_recalibration`]: the paper's PB / steepest-ascent / BBD / inverse chain on those angles.
 //! - [`soil_bin`], [`tool_run`], [`wedge`], [`swing`], [`study`], [`presets`]: a settled soil bin,
 //!   a tool or body moving through it (Figures 8, 10, Table 11), and the analysis of what it felt.
+//! - [`experiment_files`]: the TOML files of the repose and tools presets (the built-in scales).
 
+pub mod experiment_files;
 pub mod presets;
 pub mod repose;
 pub mod repose_design;

@@ -1,14 +1,20 @@
 //! The three scales of the tool experiments (`docs/tools-in-soil.md` §3): `quick` (the report's
-//! default, minutes on two cores), `reference` and `paper`. Every number here is a choice the
+//! default, minutes on two cores), `reference` and `paper`. Their numbers live in
+//! `validation/scenarios/experiments/tools_*.toml` (embedded; parsed by
+//! [`ToolPreset::from_toml_str`] in [`super::experiment_files`]). Every number is a choice the
 //! paper does not fix; the doc gives the reasons and the measured cost.
 
+use super::experiment_files::{
+    TOOLS_PAPER_TOML, TOOLS_QUICK_TOML, TOOLS_REFERENCE_TOML, embedded_tools,
+};
 use super::soil_bin::SoilBinSpec;
 use crate::{Result, SandfishError};
 
 /// A scale of the wedge and swing experiments.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ToolPreset {
-    pub name: &'static str,
+    /// `quick`, `reference`, `paper` or a user file's `name`.
+    pub name: String,
     /// Tool lengths × this (1 = the generated paper-size tools: 96 mm × 100 mm wedge faces).
     pub tool_scale: f64,
     /// Bin and soil (seed overwritten per packing seed).
@@ -43,101 +49,29 @@ pub struct ToolPreset {
     pub swing_analysis_start_s: f64,
 }
 
-fn bin(length_m: f64, width_m: f64, bed_height_m: f64, k: f64, g_pa: f64) -> SoilBinSpec {
-    SoilBinSpec {
-        length_m,
-        width_m,
-        bed_height_m,
-        coarse_grain_k: k,
-        soil_shear_modulus_pa: g_pa,
-        time_step_fraction: 0.25,
-        seed: 1,
-        settled_ke_per_mass_j_kg: 2e-5,
-        min_settle_s: 0.06,
-        max_settle_s: 0.25,
-    }
-}
-
 impl ToolPreset {
     /// About 7 minutes on two cores (measured: docs/tools-in-soil.md): k = 3 grains (3–9 mm),
     /// G softened to 6 MPa (time step × 1.8), tools at 0.2 × paper size, 0.05 s runs at
-    /// 0.5 m/s (window 0.015–0.05 s). A pipeline check whose numbers are dominated by grain-scale noise, not a
-    /// converged result.
+    /// 0.5 m/s (window 0.015–0.05 s). A pipeline check whose numbers are dominated by
+    /// grain-scale noise, not a converged result. The parse of
+    /// `validation/scenarios/experiments/tools_quick.toml`.
     pub fn quick() -> Self {
-        ToolPreset {
-            name: "quick",
-            tool_scale: 0.2,
-            bin: bin(0.08, 0.05, 0.04, 3.0, 6e6),
-            tool_depth_m: 0.018,
-            start_clearance_m: 0.006,
-            max_overlap_fraction: 0.3,
-            speed_m_s: 0.5,
-            duration_s: 0.05,
-            window_s: (0.015, 0.05),
-            blocks: 8,
-            seeds: vec![1, 2, 3],
-            sweep_angles_deg: (2..=9).map(|i| f64::from(i) * 10.0).collect(),
-            larger_bin_factor: 1.4,
-            body_scale: 0.4,
-            swing_bin: bin(0.09, 0.05, 0.03, 3.0, 6e6),
-            body_depth_m: 0.015,
-            wave_speed_m_s: 0.48,
-            swing_duration_s: 0.25,
-            swing_analysis_start_s: 0.05,
-        }
+        embedded_tools(TOOLS_QUICK_TOML)
     }
 
     /// Table 9 stiffness (G = 20 MPa), k = 3, tools at 0.3 × paper size, 0.1 s runs at
     /// 0.3 m/s (window 0.03–0.1 s), three seeds: ≈ 2.4 h on two cores (estimate from the
-    /// measured cost per grain-step, docs/tools-in-soil.md).
+    /// measured cost per grain-step, docs/tools-in-soil.md). The parse of
+    /// `validation/scenarios/experiments/tools_reference.toml`.
     pub fn reference() -> Self {
-        ToolPreset {
-            name: "reference",
-            tool_scale: 0.3,
-            bin: bin(0.1, 0.07, 0.055, 3.0, 20e6),
-            tool_depth_m: 0.026,
-            start_clearance_m: 0.008,
-            max_overlap_fraction: 0.2,
-            speed_m_s: 0.3,
-            duration_s: 0.1,
-            window_s: (0.03, 0.1),
-            blocks: 10,
-            seeds: vec![1, 2, 3],
-            sweep_angles_deg: (2..=9).map(|i| f64::from(i) * 10.0).collect(),
-            larger_bin_factor: 1.4,
-            body_scale: 0.6,
-            swing_bin: bin(0.13, 0.07, 0.04, 3.0, 20e6),
-            body_depth_m: 0.02,
-            wave_speed_m_s: 0.36,
-            swing_duration_s: 0.3,
-            swing_analysis_start_s: 0.1,
-        }
+        embedded_tools(TOOLS_REFERENCE_TOML)
     }
 
     /// The paper's grains (k = 1, 1–3 mm), paper-size tools, the generated 0.4 × 0.2 m bin, the
-    /// paper's window 0.1–0.3 s: weeks per run at the current engine speed.
+    /// paper's window 0.1–0.3 s: weeks per run at the current engine speed. The parse of
+    /// `validation/scenarios/experiments/tools_paper.toml`.
     pub fn paper() -> Self {
-        ToolPreset {
-            name: "paper",
-            tool_scale: 1.0,
-            bin: bin(0.4, 0.2, 0.15, 1.0, 20e6),
-            tool_depth_m: 0.075,
-            start_clearance_m: 0.03,
-            max_overlap_fraction: 0.2,
-            speed_m_s: 0.2,
-            duration_s: 0.4,
-            window_s: (0.1, 0.3),
-            blocks: 10,
-            seeds: vec![1, 2, 3],
-            sweep_angles_deg: (2..=9).map(|i| f64::from(i) * 10.0).collect(),
-            larger_bin_factor: 1.25,
-            body_scale: 1.0,
-            swing_bin: bin(0.22, 0.12, 0.05, 1.0, 20e6),
-            body_depth_m: 0.025,
-            wave_speed_m_s: 0.3,
-            swing_duration_s: 0.6,
-            swing_analysis_start_s: 0.2,
-        }
+        embedded_tools(TOOLS_PAPER_TOML)
     }
 
     /// `quick`, `reference` or `paper`.

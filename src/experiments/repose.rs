@@ -25,6 +25,10 @@ use crate::walls::{Wall, WallMotion, WallShape};
 use crate::world::{World, WorldBuilder};
 use crate::{Result, SandfishError};
 
+use super::experiment_files::{
+    REPOSE_PAPER_TOML, REPOSE_QUICK_TOML, REPOSE_REFERENCE_TOML, embedded_repose,
+};
+
 /// How far the tube is moved up once the lift is over (m), out of reach of every sphere.
 pub const PARKED_TUBE_LIFT_M: f64 = 1.0;
 
@@ -67,6 +71,9 @@ pub fn lifting_tube_walls(
         })
         .collect()
 }
+
+/// Shortest settling time (s): the settle criterion is not tested before it.
+pub const MIN_SETTLE_S: f64 = 0.05;
 
 /// Standard gravity (m/s²).
 pub const GRAVITY_M_S2: f64 = 9.81;
@@ -216,11 +223,13 @@ pub enum TimeStepRule {
     StabilityFraction(f64),
 }
 
-/// A named scale of the repose test: particle size, apparatus, time step and criteria.
+/// A named scale of the repose test: particle size, apparatus, time step and criteria. The
+/// built-in scales are the files `validation/scenarios/experiments/repose_*.toml`; a user's file
+/// is read by [`super::experiment_files::ReposeExperiment::from_file`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReposePreset {
-    /// Name (`quick`, `reference`, `paper`).
-    pub name: &'static str,
+    /// Name (`quick`, `reference`, `paper`, or a user file's `name`).
+    pub name: String,
     /// Coarse-graining factor k on the paper's 1/2/3 mm diameters ([`CoarseGrainRule::FixedApparatus`]).
     pub coarse_grain_k: f64,
     /// Inner radius of the cylinder (m).
@@ -270,46 +279,23 @@ impl ReposePreset {
         }
     }
 
-    /// The apparatus of every scale (fixed-apparatus coarse graining keeps it): a cylinder of
-    /// inner diameter 50 mm filled 50 mm high with loose soil, lifted at 0.05 m/s.
-    fn apparatus(name: &'static str, k: f64, time_step: TimeStepRule) -> Self {
-        ReposePreset {
-            name,
-            coarse_grain_k: k,
-            cylinder_radius_m: 0.025,
-            fill_height_m: 0.05,
-            cylinder_headroom_m: 0.005,
-            fill_packing_fraction: 0.38,
-            lift_speed_m_s: 0.05,
-            cylinder_faces: 24,
-            time_step,
-            max_impact_velocity_m_s: 1.0,
-            settle_rms_speed_m_s: 0.01,
-            settle_max_s: 0.6,
-            rest_rms_speed_m_s: 0.005,
-            rest_max_s: 0.5,
-            check_interval_s: 0.005,
-            sectors: 8,
-        }
-    }
-
     /// `quick`: k = 3 (3/6/9 mm spheres, ≈ 390 of them), step at 0.4 of the stability bound (at
-    /// 0.8 small caged spheres spin up; docs/repose.md), 4 measurement sectors.
+    /// 0.8 small caged spheres spin up; docs/repose.md), 4 measurement sectors. The parse of
+    /// `validation/scenarios/experiments/repose_quick.toml`.
     pub fn quick() -> Self {
-        ReposePreset {
-            sectors: 4,
-            ..Self::apparatus("quick", 3.0, TimeStepRule::StabilityFraction(0.4))
-        }
+        embedded_repose(REPOSE_QUICK_TOML).preset
     }
 
     /// `reference`: k = 1.5 (1.5/3/4.5 mm, ≈ 4 000 spheres), step at 0.5 of the stability bound.
+    /// The parse of `validation/scenarios/experiments/repose_reference.toml`.
     pub fn reference() -> Self {
-        Self::apparatus("reference", 1.5, TimeStepRule::StabilityFraction(0.5))
+        embedded_repose(REPOSE_REFERENCE_TOML).preset
     }
 
-    /// `paper`: the paper's 1/2/3 mm spheres (≈ 13 000) and its step, 10 % of Rayleigh.
+    /// `paper`: the paper's 1/2/3 mm spheres (≈ 13 000) and its step, 10 % of Rayleigh. The
+    /// parse of `validation/scenarios/experiments/repose_paper.toml`.
     pub fn paper() -> Self {
-        Self::apparatus("paper", 1.0, TimeStepRule::RayleighFraction(0.1))
+        embedded_repose(REPOSE_PAPER_TOML).preset
     }
 }
 
@@ -474,7 +460,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     let settle_steps_max = (preset.settle_max_s / dt).ceil() as u64;
     loop {
         world.run(check_steps)?;
-        if rms_speed(&world) < preset.settle_rms_speed_m_s && world.time() > 0.05 {
+        if rms_speed(&world) < preset.settle_rms_speed_m_s && world.time() > MIN_SETTLE_S {
             break;
         }
         if world.step_count() >= settle_steps_max {

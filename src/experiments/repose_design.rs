@@ -134,7 +134,7 @@ pub fn run_one(run: &DesignRun, preset: &ReposePreset, seed: u64) -> Result<RunR
     Ok(RunRecord {
         id: run.id.clone(),
         seed,
-        scale: preset.name.to_string(),
+        scale: preset.name.clone(),
         angle_deg: angle,
         angle_se_deg: se,
         sector_sd_deg: sd,

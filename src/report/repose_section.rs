@@ -55,7 +55,7 @@ pub fn section() -> Result<Section> {
             ),
             (
                 "repose_quick_parity.svg".into(),
-                parity_plot(&outcome.summaries, preset.name).to_svg(),
+                parity_plot(&outcome.summaries, &preset.name).to_svg(),
             ),
         ],
     })
