@@ -2,6 +2,7 @@
 //! repose test, compared with the paper's angles, and the paper's analysis re-done.
 
 use clap::Args;
+use sandfish::experiments::experiment_files::ReposeExperiment;
 use sandfish::experiments::repose::ReposePreset;
 use sandfish::experiments::repose_design::{
     CalibrateConfig, RunnerOptions, SeedSubset, calibrate, parity_plot, results_csv,
@@ -16,9 +17,15 @@ pub struct CalibrateArgs {
     /// Design to run: `paper` (Tables 5, 7 and 8, plus the Table 9 set).
     #[arg(long, default_value = "paper")]
     design: String,
-    /// Scale preset: quick, reference or paper.
+    /// Scale preset: quick, reference or paper (the files
+    /// validation/scenarios/experiments/repose_SCALE.toml).
     #[arg(long, default_value = "quick")]
     scale: String,
+    /// A repose experiment file (docs/scenario-format.md, "Experiment files") instead of
+    /// --scale: its preset (its [factors] and seed are not used: the design gives the sets and
+    /// --seeds the seeds). Its `name` labels the results; resuming checks it.
+    #[arg(long, conflicts_with = "scale")]
+    scenario: Option<PathBuf>,
     /// Packing seeds 1..=N.
     #[arg(long, default_value_t = 3)]
     seeds: u64,
@@ -57,7 +64,16 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
             ));
         }
     };
-    let preset = ReposePreset::by_name(&args.scale)?;
+    let (preset, source) = match &args.scenario {
+        Some(path) => (
+            ReposeExperiment::from_file(path)?.preset,
+            format!("--scenario {}", path.display()),
+        ),
+        None => (
+            ReposePreset::by_name(&args.scale)?,
+            format!("--scale {}", args.scale),
+        ),
+    };
     let started = std::time::Instant::now();
     let outcome = calibrate(&CalibrateConfig {
         preset: preset.clone(),
@@ -71,7 +87,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         verify: !args.no_verify,
     })?;
     let md = format!(
-        "# sandfish calibrate --design paper --scale {} --seeds {} --seed-subset {} --jobs {}\n\n\
+        "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {} --jobs {}\n\n\
          Wall time of this invocation: {:.0} s (runs found in {}/runs were not recomputed).\n\n{}",
         preset.name,
         args.seeds,

@@ -2,6 +2,7 @@
 
 use clap::Args;
 use sandfish::Result;
+use sandfish::experiments::experiment_files::ReposeExperiment;
 use sandfish::experiments::repose::{
     ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose,
 };
@@ -11,16 +12,22 @@ use std::path::PathBuf;
 /// Arguments of `repose`.
 #[derive(Args)]
 pub struct ReposeRunArgs {
-    /// Scale preset: quick, reference or paper.
+    /// Scale preset: quick, reference or paper (the files
+    /// validation/scenarios/experiments/repose_SCALE.toml).
     #[arg(long, default_value = "quick")]
     scale: String,
+    /// A repose experiment file (docs/scenario-format.md, "Experiment files") instead of
+    /// --scale: its preset, [factors] and seed; --set and --seed still override the last two.
+    #[arg(long, conflicts_with_all = ["scale", "k", "radius_mm", "fill_mm", "lift_speed", "dt_fraction"])]
+    scenario: Option<PathBuf>,
     /// Parameter set: `table9`, `centre` (Table 4 level 0) or ten comma-separated values
-    /// A,B,C,D,E,F,G,H,J,K in the paper's units (C in MPa, K in J/m²).
-    #[arg(long, default_value = "table9")]
-    set: String,
-    /// Packing seed.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    /// A,B,C,D,E,F,G,H,J,K in the paper's units (C in MPa, K in J/m²) [default: table9, or the
+    /// --scenario file's [factors]].
+    #[arg(long)]
+    set: Option<String>,
+    /// Packing seed [default: 1, or the --scenario file's seed].
+    #[arg(long)]
+    seed: Option<u64>,
     /// Override the preset's coarse-graining factor k.
     #[arg(long)]
     k: Option<f64>,
@@ -67,7 +74,16 @@ fn parse_set(text: &str) -> Result<ReposeFactors> {
 
 /// Run, print the summary, write the files.
 pub fn run(args: ReposeRunArgs) -> Result<()> {
-    let mut preset = ReposePreset::by_name(&args.scale)?;
+    let base = match &args.scenario {
+        Some(path) => ReposeExperiment::from_file(path)?,
+        None => ReposeExperiment {
+            description: String::new(),
+            preset: ReposePreset::by_name(&args.scale)?,
+            factors: ReposeFactors::table9(),
+            seed: 1,
+        },
+    };
+    let mut preset = base.preset;
     if let Some(k) = args.k {
         preset.coarse_grain_k = k;
     }
@@ -83,10 +99,14 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
     if let Some(f) = args.dt_fraction {
         preset.time_step = TimeStepRule::StabilityFraction(f);
     }
+    let factors = match &args.set {
+        Some(set) => parse_set(set)?,
+        None => base.factors,
+    };
     let run = ReposeRun {
-        factors: parse_set(&args.set)?,
+        factors,
         preset,
-        seed: args.seed,
+        seed: args.seed.unwrap_or(base.seed),
     };
     let outcome = run_repose(&run)?;
     println!("{}", outcome.summary());

@@ -2,10 +2,12 @@
 //! docs/running-long-simulations.md).
 
 use clap::Args;
+use sandfish::experiments::experiment_files::{ExperimentKind, ReposeExperiment, experiment_kind};
+use sandfish::experiments::presets::ToolPreset;
 use sandfish::scenario::Scenario;
 use sandfish::scenario::runner::{RunOptions, run_scenario};
 use sandfish::{Result, SandfishError};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -28,20 +30,64 @@ pub struct RunArgs {
 /// Arguments of `sandfish check`.
 #[derive(Args)]
 pub struct CheckArgs {
-    /// Scenario file (TOML).
+    /// Scenario file (TOML): a world scenario, or an experiment file (`experiment = "repose"`
+    /// or `"tools"`, docs/scenario-format.md, "Experiment files").
     pub scenario: PathBuf,
 }
 
-/// Validate a scenario and print its summary.
+/// The experiment a file describes (its top-level `experiment` key), `None` for a world scenario.
+fn file_kind(path: &Path) -> Result<Option<ExperimentKind>> {
+    let text = std::fs::read_to_string(path).map_err(|e| SandfishError::io(path, e))?;
+    experiment_kind(&text, &path.display().to_string())
+}
+
+/// How to run an experiment file, with its path in place of FILE.
+fn commands_for(kind: ExperimentKind, path: &Path) -> String {
+    kind.commands()
+        .replace("FILE", &path.display().to_string())
+}
+
+/// Validate a world scenario or an experiment file and print its summary.
 pub fn check(args: CheckArgs) -> Result<()> {
-    let scenario = Scenario::from_file(&args.scenario)?;
-    print!("{}", scenario.summary());
-    println!("{}: valid", args.scenario.display());
+    let path = &args.scenario;
+    match file_kind(path)? {
+        None => {
+            let scenario = Scenario::from_file(path)?;
+            print!("{}", scenario.summary());
+            println!("{}: valid", path.display());
+        }
+        Some(kind) => {
+            let summary = match kind {
+                ExperimentKind::Repose => ReposeExperiment::from_file(path)?.summary(),
+                ExperimentKind::Tools => ToolPreset::from_file(path)?.summary(),
+            };
+            print!("{summary}");
+            println!(
+                "{}: valid {} experiment file; run it with {}",
+                path.display(),
+                kind.key(),
+                commands_for(kind, path)
+            );
+        }
+    }
     Ok(())
 }
 
-/// Run a scenario; Ctrl-C writes a checkpoint and stops (resume with --resume).
+/// Run a scenario; Ctrl-C writes a checkpoint and stops (resume with --resume). An experiment
+/// file is refused with the command that runs it (it has no world of its own to step).
 pub fn run(args: RunArgs) -> Result<()> {
+    if let Some(kind) = file_kind(&args.scenario)? {
+        return Err(SandfishError::invalid(
+            "experiment",
+            format!("\"{}\" in {}", kind.key(), args.scenario.display()),
+            format!(
+                "no `experiment` key in a world scenario for `sandfish run`; run this {} \
+                 experiment file with {}",
+                kind.key(),
+                commands_for(kind, &args.scenario)
+            ),
+        ));
+    }
     let scenario = Scenario::from_file(&args.scenario)?;
     let out_dir = args
         .out

@@ -11,9 +11,14 @@ use std::path::PathBuf;
 /// Arguments of `tools`.
 #[derive(Args)]
 pub struct ToolsArgs {
-    /// Scale: quick, reference or paper.
+    /// Scale: quick, reference or paper (the files
+    /// validation/scenarios/experiments/tools_SCALE.toml).
     #[arg(long, default_value = "quick")]
     preset: String,
+    /// A tools experiment file (docs/scenario-format.md, "Experiment files") instead of
+    /// --preset.
+    #[arg(long, conflicts_with = "preset")]
+    scenario: Option<PathBuf>,
     /// Output folder (created if missing).
     #[arg(long, default_value = "out/tools")]
     out: PathBuf,
@@ -39,7 +44,11 @@ pub struct ToolsArgs {
 
 /// Run the study and write `report.md` with its files into `--out`.
 pub fn run(args: ToolsArgs) -> Result<()> {
-    let mut opts = full_options(ToolPreset::by_name(&args.preset)?);
+    let preset = match &args.scenario {
+        Some(path) => ToolPreset::from_file(path)?,
+        None => ToolPreset::by_name(&args.preset)?,
+    };
+    let mut opts = full_options(preset);
     if let Some(a) = args.angles {
         opts.angles_deg = a;
     }
