@@ -35,7 +35,8 @@ enum Command {
     /// The paper's 46 calibration runs (Tables 5, 7, 8) through sandfish's repose test, beside the
     /// paper's angles, and the paper's analysis re-done on sandfish's angles (resumable).
     Calibrate(cli::calibrate::CalibrateArgs),
-    /// One lifting-cylinder repose simulation at a scale preset (docs/repose.md).
+    /// One lifting-cylinder repose simulation at a scale preset or a repose experiment file
+    /// (--scenario; docs/repose.md).
     Repose(cli::repose_run::ReposeRunArgs),
     /// Time World::step on settled beds of 1/2/3 mm soil spheres (docs/performance.md).
     Bench(cli::bench::BenchArgs),
@@ -43,11 +44,13 @@ enum Command {
     #[command(subcommand)]
     Geometry(cli::geometry::GeometryCommand),
     /// Wedge sweep, serrated wedges and the swinging body in a settled soil bin, at a preset
-    /// scale (quick, reference, paper; docs/tools-in-soil.md).
+    /// scale (quick, reference, paper) or a tools experiment file (--scenario;
+    /// docs/tools-in-soil.md).
     Tools(cli::tools::ToolsArgs),
     /// Run a scenario file (docs/scenario-format.md); Ctrl-C checkpoints, --resume continues.
+    /// An experiment file is refused with the command that runs it.
     Run(cli::run::RunArgs),
-    /// Validate a scenario file without running it and print a summary.
+    /// Validate a scenario file or an experiment file without running it and print a summary.
     Check(cli::run::CheckArgs),
 }
 

@@ -34,7 +34,11 @@ fn every_embedded_file_is_the_file_on_disk_and_parses_to_the_same_preset() {
         let on_disk = std::fs::read_to_string(root().join(path)).unwrap();
         assert_eq!(embedded, on_disk, "{path}: embedded text differs from disk");
         let kind = kind_of(path);
-        assert_eq!(experiment_kind(embedded, path).unwrap(), Some(kind), "{path}");
+        assert_eq!(
+            experiment_kind(embedded, path).unwrap(),
+            Some(kind),
+            "{path}"
+        );
         match kind {
             ExperimentKind::Repose => {
                 let a = ReposeExperiment::from_toml_str(embedded, path).unwrap();
@@ -276,28 +280,138 @@ fn tools_err(text: &str) -> Result<(), String> {
 fn bad_repose_values_name_the_field_the_value_and_the_range() {
     let q = REPOSE_QUICK_TOML;
     let cases: &[(&str, &str, &str, &[&str])] = &[
-        ("grains", "coarse_grain_k", "-3.0", &["grains.coarse_grain_k", "-3", ">= 1"]),
-        ("grains", "coarse_grain_k", "0.5", &["grains.coarse_grain_k", "0.5"]),
-        ("grains", "fill_packing_fraction", "0.6", &["grains.fill_packing_fraction", "0.6", "(0, 0.4]"]),
-        ("apparatus", "lift_speed_m_s", "0.0", &["apparatus.lift_speed_m_s", "0", "> 0"]),
-        ("apparatus", "lift_speed_m_s", "-0.05", &["apparatus.lift_speed_m_s", "-0.05"]),
-        ("apparatus", "lift_speed_m_s", "nan", &["apparatus.lift_speed_m_s", "NaN"]),
-        ("apparatus", "cylinder_faces", "6", &["apparatus.cylinder_faces", "6", "8 to"]),
-        ("apparatus", "cylinder_radius_m", "0.0", &["apparatus.cylinder_radius_m", "0"]),
-        ("apparatus", "cylinder_headroom_m", "-0.001", &["apparatus.cylinder_headroom_m", "-0.001"]),
-        ("factors", "shear_modulus_pa", "-20.0e6", &["factors.shear_modulus_pa", "-20000000"]),
-        ("factors", "poisson_ratio", "0.7", &["factors.poisson_ratio", "0.7", "(-1, 0.5]"]),
-        ("factors", "restitution_pp", "1.5", &["factors.restitution_pp", "1.5", "(0, 1]"]),
-        ("factors", "restitution_pw", "0.0", &["factors.restitution_pw", "0"]),
-        ("factors", "static_friction_pw", "-0.1", &["factors.static_friction_pw", "-0.1"]),
-        ("factors", "surface_energy_j_m2", "-4.0", &["factors.surface_energy_j_m2", "-4"]),
-        ("time_step", "stability_fraction", "1.5", &["time_step.stability_fraction", "1.5"]),
-        ("time_step", "max_impact_velocity_m_s", "0.0", &["time_step.max_impact_velocity_m_s"]),
-        ("criteria", "settle_max_s", "0.01", &["criteria.settle_max_s", "0.01", "> 0.05"]),
-        ("criteria", "rest_rms_speed_m_s", "-1.0", &["criteria.rest_rms_speed_m_s", "-1"]),
-        ("criteria", "check_interval_s", "2.0", &["criteria.check_interval_s", "2", "(0, 0.5]"]),
-        ("measurement", "sectors", "3", &["measurement.sectors", "3", "even"]),
-        ("", "experiment", "\"tools\"", &["experiment", "\"tools\"", "\"repose\""]),
+        (
+            "grains",
+            "coarse_grain_k",
+            "-3.0",
+            &["grains.coarse_grain_k", "-3", ">= 1"],
+        ),
+        (
+            "grains",
+            "coarse_grain_k",
+            "0.5",
+            &["grains.coarse_grain_k", "0.5"],
+        ),
+        (
+            "grains",
+            "fill_packing_fraction",
+            "0.6",
+            &["grains.fill_packing_fraction", "0.6", "(0, 0.4]"],
+        ),
+        (
+            "apparatus",
+            "lift_speed_m_s",
+            "0.0",
+            &["apparatus.lift_speed_m_s", "0", "> 0"],
+        ),
+        (
+            "apparatus",
+            "lift_speed_m_s",
+            "-0.05",
+            &["apparatus.lift_speed_m_s", "-0.05"],
+        ),
+        (
+            "apparatus",
+            "lift_speed_m_s",
+            "nan",
+            &["apparatus.lift_speed_m_s", "NaN"],
+        ),
+        (
+            "apparatus",
+            "cylinder_faces",
+            "6",
+            &["apparatus.cylinder_faces", "6", "8 to"],
+        ),
+        (
+            "apparatus",
+            "cylinder_radius_m",
+            "0.0",
+            &["apparatus.cylinder_radius_m", "0"],
+        ),
+        (
+            "apparatus",
+            "cylinder_headroom_m",
+            "-0.001",
+            &["apparatus.cylinder_headroom_m", "-0.001"],
+        ),
+        (
+            "factors",
+            "shear_modulus_pa",
+            "-20.0e6",
+            &["factors.shear_modulus_pa", "-20000000"],
+        ),
+        (
+            "factors",
+            "poisson_ratio",
+            "0.7",
+            &["factors.poisson_ratio", "0.7", "(-1, 0.5]"],
+        ),
+        (
+            "factors",
+            "restitution_pp",
+            "1.5",
+            &["factors.restitution_pp", "1.5", "(0, 1]"],
+        ),
+        (
+            "factors",
+            "restitution_pw",
+            "0.0",
+            &["factors.restitution_pw", "0"],
+        ),
+        (
+            "factors",
+            "static_friction_pw",
+            "-0.1",
+            &["factors.static_friction_pw", "-0.1"],
+        ),
+        (
+            "factors",
+            "surface_energy_j_m2",
+            "-4.0",
+            &["factors.surface_energy_j_m2", "-4"],
+        ),
+        (
+            "time_step",
+            "stability_fraction",
+            "1.5",
+            &["time_step.stability_fraction", "1.5"],
+        ),
+        (
+            "time_step",
+            "max_impact_velocity_m_s",
+            "0.0",
+            &["time_step.max_impact_velocity_m_s"],
+        ),
+        (
+            "criteria",
+            "settle_max_s",
+            "0.01",
+            &["criteria.settle_max_s", "0.01", "> 0.05"],
+        ),
+        (
+            "criteria",
+            "rest_rms_speed_m_s",
+            "-1.0",
+            &["criteria.rest_rms_speed_m_s", "-1"],
+        ),
+        (
+            "criteria",
+            "check_interval_s",
+            "2.0",
+            &["criteria.check_interval_s", "2", "(0, 0.5]"],
+        ),
+        (
+            "measurement",
+            "sectors",
+            "3",
+            &["measurement.sectors", "3", "even"],
+        ),
+        (
+            "",
+            "experiment",
+            "\"tools\"",
+            &["experiment", "\"tools\"", "\"repose\""],
+        ),
         ("", "name", "\"a b\"", &["name", "\"a b\""]),
     ];
     for (section, key, value, needles) in cases {
@@ -312,7 +426,10 @@ fn bad_repose_values_name_the_field_the_value_and_the_range() {
     let neither = q.replace("stability_fraction = 0.4", "");
     assert_error(repose_err(&neither), &["time_step", "exactly one"]);
     // Unknown and missing keys are serde errors naming the key and the file.
-    let unknown = q.replace("lift_speed_m_s = 0.05", "lift_speed_m_s = 0.05\nlift_sped = 1.0");
+    let unknown = q.replace(
+        "lift_speed_m_s = 0.05",
+        "lift_speed_m_s = 0.05\nlift_sped = 1.0",
+    );
     assert_error(repose_err(&unknown), &["test.toml", "lift_sped"]);
     let missing = q.replace("lift_speed_m_s = 0.05", "");
     assert_error(repose_err(&missing), &["test.toml", "lift_speed_m_s"]);
@@ -325,28 +442,133 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
     let q = TOOLS_QUICK_TOML;
     let cases: &[(&str, &str, &str, &[&str])] = &[
         ("", "seeds", "[1, 2]", &["seeds", "[1, 2]", "at least 3"]),
-        ("", "seeds", "[1, 2, 1]", &["seeds", "[1, 2, 1]", "distinct"]),
-        ("", "max_overlap_fraction", "1.5", &["max_overlap_fraction", "1.5", "(0, 1)"]),
-        ("soil_bin", "coarse_grain_k", "-3.0", &["soil_bin.coarse_grain_k", "-3"]),
-        ("soil_bin", "length_m", "0.0", &["soil_bin.length_m", "0", "> 0"]),
-        ("soil_bin", "soil_shear_modulus_pa", "-6e6", &["soil_bin.soil_shear_modulus_pa", "-6000000"]),
-        ("soil_bin", "time_step_fraction", "2.0", &["soil_bin.time_step_fraction", "2", "(0, 1]"]),
-        ("soil_bin", "max_settle_s", "0.01", &["soil_bin.max_settle_s", "0.01", "min_settle_s"]),
-        ("swing.soil_bin", "coarse_grain_k", "0.0", &["swing.soil_bin.coarse_grain_k", "0"]),
-        ("swing.soil_bin", "width_m", "-0.05", &["swing.soil_bin.width_m", "-0.05"]),
-        ("wedges", "window_s", "[0.015, 0.2]", &["wedges.window_s", "[0.015, 0.2]", "duration_s = 0.05"]),
-        ("wedges", "window_s", "[0.04, 0.02]", &["wedges.window_s", "start < end"]),
-        ("wedges", "window_s", "[-0.01, 0.02]", &["wedges.window_s", "-0.01"]),
-        ("wedges", "speed_m_s", "0.0", &["wedges.speed_m_s", "0", "> 0"]),
-        ("wedges", "tool_depth_m", "0.5", &["wedges.tool_depth_m", "0.5", "soil_bin.bed_height_m"]),
+        (
+            "",
+            "seeds",
+            "[1, 2, 1]",
+            &["seeds", "[1, 2, 1]", "distinct"],
+        ),
+        (
+            "",
+            "max_overlap_fraction",
+            "1.5",
+            &["max_overlap_fraction", "1.5", "(0, 1)"],
+        ),
+        (
+            "soil_bin",
+            "coarse_grain_k",
+            "-3.0",
+            &["soil_bin.coarse_grain_k", "-3"],
+        ),
+        (
+            "soil_bin",
+            "length_m",
+            "0.0",
+            &["soil_bin.length_m", "0", "> 0"],
+        ),
+        (
+            "soil_bin",
+            "soil_shear_modulus_pa",
+            "-6e6",
+            &["soil_bin.soil_shear_modulus_pa", "-6000000"],
+        ),
+        (
+            "soil_bin",
+            "time_step_fraction",
+            "2.0",
+            &["soil_bin.time_step_fraction", "2", "(0, 1]"],
+        ),
+        (
+            "soil_bin",
+            "max_settle_s",
+            "0.01",
+            &["soil_bin.max_settle_s", "0.01", "min_settle_s"],
+        ),
+        (
+            "swing.soil_bin",
+            "coarse_grain_k",
+            "0.0",
+            &["swing.soil_bin.coarse_grain_k", "0"],
+        ),
+        (
+            "swing.soil_bin",
+            "width_m",
+            "-0.05",
+            &["swing.soil_bin.width_m", "-0.05"],
+        ),
+        (
+            "wedges",
+            "window_s",
+            "[0.015, 0.2]",
+            &["wedges.window_s", "[0.015, 0.2]", "duration_s = 0.05"],
+        ),
+        (
+            "wedges",
+            "window_s",
+            "[0.04, 0.02]",
+            &["wedges.window_s", "start < end"],
+        ),
+        (
+            "wedges",
+            "window_s",
+            "[-0.01, 0.02]",
+            &["wedges.window_s", "-0.01"],
+        ),
+        (
+            "wedges",
+            "speed_m_s",
+            "0.0",
+            &["wedges.speed_m_s", "0", "> 0"],
+        ),
+        (
+            "wedges",
+            "tool_depth_m",
+            "0.5",
+            &["wedges.tool_depth_m", "0.5", "soil_bin.bed_height_m"],
+        ),
         ("wedges", "blocks", "1", &["wedges.blocks", "1", "2 to"]),
-        ("wedges", "sweep_angles_deg", "[20.0, 30.0, 50.0]", &["wedges.sweep_angles_deg", "including 40"]),
-        ("wedges", "sweep_angles_deg", "[10.0, 40.0]", &["wedges.sweep_angles_deg[0]", "10", "[20, 90]"]),
-        ("wedges", "larger_bin_factor", "0.5", &["wedges.larger_bin_factor", "0.5", ">= 1"]),
-        ("swing", "body_depth_m", "0.1", &["swing.body_depth_m", "0.1", "swing.soil_bin.bed_height_m"]),
-        ("swing", "analysis_start_s", "1.0", &["swing.analysis_start_s", "1", "swing.duration_s"]),
-        ("swing", "wave_speed_m_s", "-0.48", &["swing.wave_speed_m_s", "-0.48"]),
-        ("", "experiment", "\"repose\"", &["experiment", "\"repose\"", "\"tools\""]),
+        (
+            "wedges",
+            "sweep_angles_deg",
+            "[20.0, 30.0, 50.0]",
+            &["wedges.sweep_angles_deg", "including 40"],
+        ),
+        (
+            "wedges",
+            "sweep_angles_deg",
+            "[10.0, 40.0]",
+            &["wedges.sweep_angles_deg[0]", "10", "[20, 90]"],
+        ),
+        (
+            "wedges",
+            "larger_bin_factor",
+            "0.5",
+            &["wedges.larger_bin_factor", "0.5", ">= 1"],
+        ),
+        (
+            "swing",
+            "body_depth_m",
+            "0.1",
+            &["swing.body_depth_m", "0.1", "swing.soil_bin.bed_height_m"],
+        ),
+        (
+            "swing",
+            "analysis_start_s",
+            "1.0",
+            &["swing.analysis_start_s", "1", "swing.duration_s"],
+        ),
+        (
+            "swing",
+            "wave_speed_m_s",
+            "-0.48",
+            &["swing.wave_speed_m_s", "-0.48"],
+        ),
+        (
+            "",
+            "experiment",
+            "\"repose\"",
+            &["experiment", "\"repose\"", "\"tools\""],
+        ),
     ];
     for (section, key, value, needles) in cases {
         assert_error(tools_err(&set(q, section, key, value)), needles);
@@ -358,12 +580,14 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
 
 #[test]
 fn experiment_kind_tells_experiment_files_from_world_scenarios() {
-    let world = std::fs::read_to_string(root().join("validation/scenarios/sphere_on_plane.toml"))
-        .unwrap();
+    let world =
+        std::fs::read_to_string(root().join("validation/scenarios/sphere_on_plane.toml")).unwrap();
     assert_eq!(experiment_kind(&world, "w").unwrap(), None);
     let bad = set(REPOSE_QUICK_TOML, "", "experiment", "\"wedge\"");
     assert_error(
-        experiment_kind(&bad, "b").map(|_| ()).map_err(|e| e.to_string()),
+        experiment_kind(&bad, "b")
+            .map(|_| ())
+            .map_err(|e| e.to_string()),
         &["experiment", "\"wedge\"", "\"repose\" or \"tools\""],
     );
     let not_toml = "experiment = ";
@@ -414,12 +638,21 @@ fn cli_checks_experiment_files_and_run_names_the_command() {
     for args in [
         vec!["check", bad.to_str().unwrap()],
         vec!["repose", "--scenario", bad.to_str().unwrap()],
-        vec!["calibrate", "--scenario", bad.to_str().unwrap(), "--out", dir.to_str().unwrap()],
+        vec![
+            "calibrate",
+            "--scenario",
+            bad.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ],
     ] {
         let out = sandfish(&args);
         assert!(!out.status.success(), "{args:?}");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(stderr.contains("apparatus.cylinder_faces"), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("apparatus.cylinder_faces"),
+            "{args:?}: {stderr}"
+        );
     }
     let bad_tools = dir.join("bad_tools.toml");
     std::fs::write(&bad_tools, set(TOOLS_QUICK_TOML, "", "seeds", "[1, 2]")).unwrap();
@@ -427,15 +660,37 @@ fn cli_checks_experiment_files_and_run_names_the_command() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("at least 3"));
     // --scenario replaces --scale: both at once is a usage error.
-    let out = sandfish(&["repose", "--scenario", repose.to_str().unwrap(), "--scale", "paper"]);
+    let out = sandfish(&[
+        "repose",
+        "--scenario",
+        repose.to_str().unwrap(),
+        "--scale",
+        "paper",
+    ]);
     assert!(!out.status.success());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Replacement values a mutation writes over a value.
 const NASTY: &[&str] = &[
-    "-1", "0", "-0.0", "1e308", "-1e308", "1e-300", "nan", "inf", "-inf", "\"text\"", "[]",
-    "99999999999999999999", "0.5", "1", "true", "[1]", "{}", "8",
+    "-1",
+    "0",
+    "-0.0",
+    "1e308",
+    "-1e308",
+    "1e-300",
+    "nan",
+    "inf",
+    "-inf",
+    "\"text\"",
+    "[]",
+    "99999999999999999999",
+    "0.5",
+    "1",
+    "true",
+    "[1]",
+    "{}",
+    "8",
 ];
 
 /// Mutates one line of `text`: delete it, overwrite its value, add an unknown key or duplicate it.

@@ -43,8 +43,7 @@ fn file_kind(path: &Path) -> Result<Option<ExperimentKind>> {
 
 /// How to run an experiment file, with its path in place of FILE.
 fn commands_for(kind: ExperimentKind, path: &Path) -> String {
-    kind.commands()
-        .replace("FILE", &path.display().to_string())
+    kind.commands().replace("FILE", &path.display().to_string())
 }
 
 /// Validate a world scenario or an experiment file and print its summary.

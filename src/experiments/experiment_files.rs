@@ -148,7 +148,11 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Result<f64>
         Ok(v)
     } else {
         let open = if lo_open { "(" } else { "[" };
-        Err(SandfishError::invalid(field, v, format!("{open}{lo}, {hi}]")))
+        Err(SandfishError::invalid(
+            field,
+            v,
+            format!("{open}{lo}, {hi}]"),
+        ))
     }
 }
 
@@ -401,7 +405,10 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
             ));
         }
     };
-    finite_positive("time_step.max_impact_velocity_m_s", t.max_impact_velocity_m_s)?;
+    finite_positive(
+        "time_step.max_impact_velocity_m_s",
+        t.max_impact_velocity_m_s,
+    )?;
 
     let c = &file.criteria;
     finite_positive("criteria.settle_rms_speed_m_s", c.settle_rms_speed_m_s)?;
@@ -427,7 +434,7 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
     }
 
     let sectors = file.measurement.sectors;
-    if !(2..=MAX_SECTORS).contains(&sectors) || sectors % 2 != 0 {
+    if !(2..=MAX_SECTORS).contains(&sectors) || !sectors.is_multiple_of(2) {
         return Err(SandfishError::invalid(
             "measurement.sectors",
             sectors,
@@ -714,7 +721,13 @@ fn validate_tools(file: ToolsFile) -> Result<ToolPreset> {
         ));
     }
     for (i, &a) in w.sweep_angles_deg.iter().enumerate() {
-        in_range(&format!("wedges.sweep_angles_deg[{i}]"), a, 20.0, 90.0, false)?;
+        in_range(
+            &format!("wedges.sweep_angles_deg[{i}]"),
+            a,
+            20.0,
+            90.0,
+            false,
+        )?;
     }
     if !w.sweep_angles_deg.contains(&40.0) {
         return Err(SandfishError::invalid(
