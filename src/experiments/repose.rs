@@ -115,12 +115,13 @@ pub struct ReposeFactors {
 }
 
 impl ReposeFactors {
-    /// From the paper's column order A, B, C (MPa), D, E, F, G, H, J, K.
-    pub fn from_paper_columns(v: [f64; 10]) -> Self {
+    /// From SI values in the paper's column order A, B, C (Pa), D, E, F, G, H, J, K — the form
+    /// of `paper_data/` (Table 5 stores C in Pa).
+    pub fn from_si_columns(v: [f64; 10]) -> Self {
         ReposeFactors {
             poisson_ratio: v[0],
             density_kg_m3: v[1],
-            shear_modulus_pa: v[2] * 1e6,
+            shear_modulus_pa: v[2],
             restitution_pp: v[3],
             static_friction_pp: v[4],
             rolling_friction_pp: v[5],
@@ -129,6 +130,13 @@ impl ReposeFactors {
             rolling_friction_pw: v[8],
             surface_energy_j_m2: v[9],
         }
+    }
+
+    /// From the paper's printed units in its column order A, B, C (MPa), D, E, F, G, H, J, K.
+    pub fn from_paper_columns(v: [f64; 10]) -> Self {
+        let mut si = v;
+        si[2] = v[2] * 1e6;
+        Self::from_si_columns(si)
     }
 
     /// The centre level (0) of every factor of Table 4: the paper's setting of the factors that

@@ -44,7 +44,7 @@ pub fn paper_design() -> Result<Vec<DesignRun>> {
             id: format!("pb{:02}", r.run),
             table: "5".into(),
             run: r.run,
-            factors: ReposeFactors::from_paper_columns(r.factor_values()),
+            factors: ReposeFactors::from_si_columns(r.factor_values()),
             paper_angle_deg: Some(r.response_deg),
         });
     }
