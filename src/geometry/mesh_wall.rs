@@ -139,10 +139,13 @@ impl MeshWall {
         let need = radius + max_gap;
         let stale = self.grid.as_ref().is_none_or(|g| g.reach() < need);
         if stale {
-            // Sized with a factor 2 so spheres up to twice the first one seen do not re-bin;
-            // the skin (one radius) sets how far the mesh may move before re-binning.
-            // Positive by construction (radius > 0), so the build cannot fail.
-            self.grid = TriangleGrid::build(&self.mesh, 2.0 * need, radius).ok();
+            // Sized with a factor 1.25 so spheres up to 1.25 × the first one seen do not
+            // re-bin (a size distribution re-bins once per larger class at most); the skin
+            // (need/4) sets how far the mesh may move before re-binning. Both enter the
+            // candidate region (2.5 × (reach + skin) per axis), so a tight grid is cheaper per
+            // query than the rare re-bins it causes. Positive by construction (radius > 0),
+            // so the build cannot fail.
+            self.grid = TriangleGrid::build(&self.mesh, 1.25 * need, 0.25 * need).ok();
         }
         let Some(grid) = self.grid.as_ref() else {
             return;

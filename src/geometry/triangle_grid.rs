@@ -61,7 +61,10 @@ impl TriangleGrid {
         let e = self.expansion;
         self.origin = lo - Vector3::repeat(e);
         let extent = hi - lo + Vector3::repeat(2.0 * e);
-        let mut cell = 2.0 * e;
+        // Cell edge e/2: a query sees the triangles within e of its cell, a region 2.5 e wide
+        // per axis (3 e cells would give 4 e; the candidate set is filtered by exact distance
+        // afterwards, so the cell size changes only the cost, never the contacts).
+        let mut cell = 0.5 * e;
         let count = |cell: f64| extent.map(|x| ((x / cell).ceil() as usize).max(1));
         while count(cell).iter().product::<usize>() > MAX_CELLS {
             cell *= 1.5;
