@@ -59,27 +59,29 @@ fn bin(length_m: f64, width_m: f64, bed_height_m: f64, k: f64, g_pa: f64) -> Soi
 }
 
 impl ToolPreset {
-    /// About 7 minutes on two cores (measured: docs/tools-in-soil.md): k = 3 grains (3–9 mm),
-    /// G softened to 6 MPa (time step × 1.8), tools at 0.2 × paper size, 0.05 s runs at
-    /// 0.5 m/s (window 0.015–0.05 s). A pipeline check whose numbers are dominated by grain-scale noise, not a
-    /// converged result.
+    /// About 3–4 minutes on one core (measured: docs/tools-in-soil.md), six packing seeds: k = 3 grains (3–9 mm),
+    /// Table 9 stiffness (G = 20 MPa), tools at 0.2 × paper size in a 140 × 70 mm bin (the
+    /// 80 × 50 mm bin jammed the soil ahead of the tool against the far wall), 0.035 s runs at
+    /// 0.5 m/s (window 0.01–0.035 s; the resistance still rises through it, and later grains
+    /// pinched ahead of the tool pass the 30 % overlap guard). A pipeline check whose numbers are dominated by
+    /// grain-scale noise, not a converged result.
     pub fn quick() -> Self {
         ToolPreset {
             name: "quick",
             tool_scale: 0.2,
-            bin: bin(0.08, 0.05, 0.04, 3.0, 6e6),
+            bin: bin(0.14, 0.07, 0.04, 3.0, 20e6),
             tool_depth_m: 0.018,
             start_clearance_m: 0.006,
             max_overlap_fraction: 0.3,
             speed_m_s: 0.5,
-            duration_s: 0.05,
-            window_s: (0.015, 0.05),
+            duration_s: 0.035,
+            window_s: (0.01, 0.035),
             blocks: 8,
-            seeds: vec![1, 2, 3],
+            seeds: vec![1, 2, 3, 4, 5, 6],
             sweep_angles_deg: (2..=9).map(|i| f64::from(i) * 10.0).collect(),
             larger_bin_factor: 1.4,
             body_scale: 0.4,
-            swing_bin: bin(0.09, 0.05, 0.03, 3.0, 6e6),
+            swing_bin: bin(0.09, 0.09, 0.03, 3.0, 20e6),
             body_depth_m: 0.015,
             wave_speed_m_s: 0.48,
             swing_duration_s: 0.25,

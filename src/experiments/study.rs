@@ -38,6 +38,9 @@ pub struct ToolSummary {
     pub normalised: MeanInterval,
     /// Per-seed drag reduction 100 (R_ref − R)/R_ref (%), 95 % t-interval.
     pub drag_reduction_percent: MeanInterval,
+    /// Seeds whose run stopped (the world's overlap guard), with the error; they are left out
+    /// of the statistics (ratios pair a tool with the reference of the same seed).
+    pub failed: Vec<(u64, String)>,
 }
 
 /// Everything the report needs.
@@ -60,12 +63,21 @@ pub struct ToolStudy {
     pub swing: Option<std::result::Result<(SwingResult, SettledBed), String>>,
 }
 
-fn summarise(label: &str, runs: Vec<WedgeRun>, reference: &[WedgeRun]) -> Result<ToolSummary> {
+fn summarise(
+    label: &str,
+    runs: Vec<WedgeRun>,
+    failed: Vec<(u64, String)>,
+    reference: &[WedgeRun],
+) -> Result<ToolSummary> {
     let r: Vec<f64> = runs.iter().map(|r| r.resistance.mean).collect();
     let ratio: Vec<f64> = runs
         .iter()
-        .zip(reference)
-        .map(|(a, b)| a.resistance.mean / b.resistance.mean)
+        .filter_map(|a| {
+            reference
+                .iter()
+                .find(|b| b.seed == a.seed)
+                .map(|b| a.resistance.mean / b.resistance.mean)
+        })
         .collect();
     let dr: Vec<f64> = ratio.iter().map(|q| 100.0 * (1.0 - q)).collect();
     Ok(ToolSummary {
@@ -74,8 +86,12 @@ fn summarise(label: &str, runs: Vec<WedgeRun>, reference: &[WedgeRun]) -> Result
         normalised: t_interval(&ratio, 0.95)?,
         drag_reduction_percent: t_interval(&dr, 0.95)?,
         runs,
+        failed,
     })
 }
+
+/// Runs of one tool over the seeds, and the seeds whose run stopped on a simulation error.
+type SeedRuns = (Vec<WedgeRun>, Vec<(u64, String)>);
 
 /// Run the study; `progress(stage, fraction)` reports each run's progress.
 pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Result<ToolStudy> {
@@ -111,8 +127,9 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
         beds.push((seed, reloaded));
     }
     let mut run_tool_all =
-        |tool: &WedgeTool, pressure_first: bool, vtk_first: bool| -> Result<Vec<WedgeRun>> {
+        |tool: &WedgeTool, pressure_first: bool, vtk_first: bool| -> Result<SeedRuns> {
             let mut runs = Vec::new();
+            let mut failed = Vec::new();
             for (k, (seed, bed)) in beds.iter().enumerate() {
                 let stage = format!("wedge {}, seed {seed}", tool.label);
                 let vtk = match (&opts.vtk, vtk_first && k == 0) {
@@ -123,7 +140,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                     }),
                     _ => None,
                 };
-                runs.push(run_wedge(
+                match run_wedge(
                     preset,
                     bed,
                     &model,
@@ -134,17 +151,24 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                         vtk,
                     },
                     &mut |t, tmax| progress(&stage, t / tmax),
-                )?);
+                ) {
+                    Ok(run) => runs.push(run),
+                    // A run stopped by the overlap guard is a result (reported), not the end of
+                    // the study; any other error is.
+                    Err(SandfishError::Simulation { message }) => failed.push((*seed, message)),
+                    Err(e) => return Err(e),
+                }
             }
-            Ok(runs)
+            Ok((runs, failed))
         };
     let mut sweep_runs = Vec::new();
     for &alpha in &opts.angles_deg {
         let tool = smooth_wedge(alpha, preset.tool_scale)?;
         sweep_runs.push(run_tool_all(&tool, alpha == 40.0, alpha == 40.0)?);
     }
-    let reference =
-        sweep_runs[opts.angles_deg.iter().position(|&a| a == 40.0).unwrap_or(0)].clone();
+    let reference = sweep_runs[opts.angles_deg.iter().position(|&a| a == 40.0).unwrap_or(0)]
+        .0
+        .clone();
     let mut serrated_runs = Vec::new();
     for (letter, levels) in figure11_variants() {
         if opts.serrated.contains(&letter) {
@@ -156,9 +180,12 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
         .angles_deg
         .iter()
         .zip(sweep_runs)
-        .map(|(a, runs)| summarise(&format!("{a:.0}"), runs, &reference))
+        .map(|(a, (runs, failed))| summarise(&format!("{a:.0}"), runs, failed, &reference))
         .collect::<Result<Vec<_>>>()?;
-    let factorial = if serrated_runs.len() == 8 {
+    let complete = serrated_runs
+        .iter()
+        .all(|(_, _, (runs, _))| runs.len() == preset.seeds.len());
+    let factorial = if serrated_runs.len() == 8 && complete {
         let sign = |b: bool| if b { 1i8 } else { -1 };
         let levels: Vec<Vec<i8>> = serrated_runs
             .iter()
@@ -172,7 +199,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
             .collect();
         let responses: Vec<Vec<f64>> = serrated_runs
             .iter()
-            .map(|(_, _, runs)| runs.iter().map(|r| r.resistance.mean).collect())
+            .map(|(_, _, (runs, _))| runs.iter().map(|r| r.resistance.mean).collect())
             .collect();
         Some(blocked_factorial(&levels, &responses)?)
     } else {
@@ -180,7 +207,9 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
     };
     let serrated = serrated_runs
         .into_iter()
-        .map(|(letter, _, runs)| summarise(&letter.to_string(), runs, &reference))
+        .map(|(letter, _, (runs, failed))| {
+            summarise(&letter.to_string(), runs, failed, &reference)
+        })
         .collect::<Result<Vec<_>>>()?;
     let larger_bin = if opts.larger_bin {
         let f = preset.larger_bin_factor;

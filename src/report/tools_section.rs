@@ -135,6 +135,25 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
         }
     );
     files.extend(study.bed_files.iter().cloned());
+    let failures: Vec<String> = study
+        .sweep
+        .iter()
+        .chain(&study.serrated)
+        .flat_map(|s| {
+            s.failed
+                .iter()
+                .map(move |(seed, e)| format!("* tool {}, seed {seed}: {e}", s.label))
+        })
+        .collect();
+    if failures.is_empty() {
+        md.push_str("Every wedge run completed.\n\n");
+    } else {
+        let _ = writeln!(
+            md,
+            "Runs stopped by the overlap guard (left out; ratios pair runs of the same seed):\n\n{}\n",
+            failures.join("\n")
+        );
+    }
 
     // Figure 10.
     let paper10 = fig10_wedge_resistance()?;
