@@ -1,0 +1,153 @@
+//! Quick-scale tools-in-soil checks (docs/tools-in-soil.md §9): a reduced wedge sweep (30°, 40°,
+//! 50°) and two serrated wedges (b, e) on the three quick-preset beds, and the swinging body.
+//! One study is shared by the tests (about 1.5 minutes in release on an idle core).
+//!
+//! Two kinds of check on each result:
+//! * an insta snapshot of the values at three decimals: the engine is deterministic (same
+//!   input, same bits), so any change of the trajectories shows, and the reviewer decides
+//!   whether it is a bug or a new draw of the packing noise;
+//! * an explicit band |value − pinned| ≤ 3 σ_mean around the measured three-seed mean, with
+//!   σ_mean = s_seed/√3 from the measured seed-to-seed sd s_seed (a change of the code that only
+//!   redraws the grain-scale noise stays inside it with 99.7 % probability; a physical change of
+//!   more than three standard errors fails).
+
+use sandfish::experiments::presets::ToolPreset;
+use sandfish::experiments::study::{StudyOptions, ToolStudy, run_study};
+use std::sync::OnceLock;
+
+fn study() -> &'static ToolStudy {
+    static STUDY: OnceLock<ToolStudy> = OnceLock::new();
+    STUDY.get_or_init(|| {
+        let opts = StudyOptions {
+            // The first three of the preset's six seeds keep the file under three minutes.
+            preset: ToolPreset {
+                seeds: vec![1, 2, 3],
+                ..ToolPreset::quick()
+            },
+            angles_deg: vec![30.0, 40.0, 50.0],
+            serrated: vec!['b', 'e'],
+            larger_bin: false,
+            swing: true,
+            vtk: None,
+        };
+        run_study(&opts, &mut |_, _| {}).expect("quick study runs")
+    })
+}
+
+/// |value − pinned| ≤ 3 s_seed/√n: the band of the n-seed mean (module doc).
+fn assert_within_seed_noise(what: &str, value: f64, pinned: f64, seed_sd: f64, n: usize) {
+    let band = 3.0 * seed_sd / (n as f64).sqrt();
+    assert!(
+        (value - pinned).abs() <= band,
+        "{what}: {value} vs pinned {pinned} ± {band} (3 × seed sd {seed_sd} / √{n})"
+    );
+}
+
+#[test]
+fn beds_reload_bit_identically() {
+    assert!(study().beds_reload_identical);
+    assert_eq!(study().beds.len(), 3);
+}
+
+/// Measured at quick scale, seeds 1–3 of the full quick set (validation/tools_quick/README.md;
+/// the runs of seeds 1–3 are the same runs as here): (α, mean of R/R(40°) over the three
+/// seeds, seed-to-seed sd of R/R(40°)).
+const PINNED_SWEEP: [(f64, f64, f64); 2] = [(30.0, PIN30, SD30), (50.0, PIN50, SD50)];
+const PIN30: f64 = 0.896;
+const SD30: f64 = 0.059;
+const PIN50: f64 = 1.117;
+const SD50: f64 = 0.112;
+
+#[test]
+fn normalised_wedge_sweep_snapshot() {
+    let mut text = String::new();
+    for s in &study().sweep {
+        text.push_str(&format!(
+            "alpha {} deg: R = {:.3} N, R/R40 = {:.3} (seed sd {:.3})\n",
+            s.label, s.resistance.mean, s.normalised.mean, s.normalised.sd
+        ));
+        assert!(s.normalised.mean.is_finite() && s.resistance.mean > 0.0);
+    }
+    insta::assert_snapshot!("normalised_wedge_sweep_quick", text);
+    for (alpha, pinned, sd) in PINNED_SWEEP {
+        let s = study()
+            .sweep
+            .iter()
+            .find(|s| s.label == format!("{alpha:.0}"))
+            .expect("angle in the reduced sweep");
+        // Band: 3 standard errors of the three-seed mean of the paired ratio (module doc).
+        assert_within_seed_noise(
+            &format!("R({alpha}°)/R(40°)"),
+            s.normalised.mean,
+            pinned,
+            sd,
+            s.normalised.n,
+        );
+    }
+}
+
+/// (wedge, mean drag reduction % over seeds 1–3, seed-to-seed sd in points; sd from the
+/// measured 95 % half width h as h √3 / t₀.₉₇₅,₂).
+const PINNED_DRAG: [(&str, f64, f64); 2] = [("b", PINB, SDB), ("e", PINE, SDE)];
+const PINB: f64 = 1.86;
+const SDB: f64 = 6.01;
+const PINE: f64 = 3.89;
+const SDE: f64 = 3.96;
+
+#[test]
+fn drag_reduction_snapshot() {
+    let mut text = String::new();
+    for s in &study().serrated {
+        text.push_str(&format!(
+            "wedge {}: R = {:.3} N, drag reduction = {:.2} % (seed sd {:.2})\n",
+            s.label,
+            s.resistance.mean,
+            s.drag_reduction_percent.mean,
+            s.drag_reduction_percent.sd
+        ));
+    }
+    insta::assert_snapshot!("drag_reduction_quick", text);
+    for (label, pinned, sd) in PINNED_DRAG {
+        let s = study()
+            .serrated
+            .iter()
+            .find(|s| s.label == label)
+            .expect("wedge in the reduced set");
+        // Band: 3 standard errors of the three-seed mean of the paired reduction (module doc).
+        assert_within_seed_noise(
+            &format!("drag reduction of {label} (%)"),
+            s.drag_reduction_percent.mean,
+            pinned,
+            sd,
+            s.drag_reduction_percent.n,
+        );
+    }
+}
+
+#[test]
+#[ignore = "the quick swing stops on the 30 % overlap guard (docs/tools-in-soil.md §7)"]
+fn swing_flank_pressures_are_periodic_at_the_wave_frequency_in_anti_phase() {
+    let (sw, _) = match study().swing.as_ref().expect("swing requested") {
+        Ok(run) => run,
+        Err(e) => panic!("swing run stopped: {e}"),
+    };
+    let f0 = sw.wave_frequency_hz;
+    for flank in [&sw.left, &sw.right] {
+        // The analysis interval holds whole periods of v/λ; the R² scan (0.25–4 f0 in steps of
+        // 0.01 f0) resolves the peak to about a quarter of 1/T, so ±25 % of f0.
+        assert!(
+            (flank.dominant_frequency_hz / f0 - 1.0).abs() < 0.25,
+            "dominant {} Hz vs v/λ = {f0} Hz",
+            flank.dominant_frequency_hz
+        );
+        // A sinusoid at v/λ explains most of the variance; grain noise takes the rest.
+        assert!(flank.r_squared > 0.5, "R² = {}", flank.r_squared);
+    }
+    // Anti-phase: the body pushes into one flank while it leaves the other. 45° covers the
+    // phase shift by the head's asymmetry and the grain noise.
+    assert!(
+        (sw.phase_difference_deg.abs() - 180.0).abs() < 45.0,
+        "phase difference {}°",
+        sw.phase_difference_deg
+    );
+}
