@@ -100,10 +100,7 @@ fn drag_reduction_snapshot() {
     for s in &study().serrated {
         text.push_str(&format!(
             "wedge {}: R = {:.3} N, drag reduction = {:.2} % (seed sd {:.2})\n",
-            s.label,
-            s.resistance.mean,
-            s.drag_reduction_percent.mean,
-            s.drag_reduction_percent.sd
+            s.label, s.resistance.mean, s.drag_reduction_percent.mean, s.drag_reduction_percent.sd
         ));
     }
     insta::assert_snapshot!("drag_reduction_quick", text);

@@ -207,9 +207,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
     };
     let serrated = serrated_runs
         .into_iter()
-        .map(|(letter, _, (runs, failed))| {
-            summarise(&letter.to_string(), runs, failed, &reference)
-        })
+        .map(|(letter, _, (runs, failed))| summarise(&letter.to_string(), runs, failed, &reference))
         .collect::<Result<Vec<_>>>()?;
     let larger_bin = if opts.larger_bin {
         let f = preset.larger_bin_factor;
