@@ -161,24 +161,26 @@ fn sweep() -> Vec<f64> {
 
 #[test]
 fn tool_presets_keep_the_values_of_the_rust_constructors() {
+    // quick: the constructor's values as retuned by commit 654aaaf (bin 140 × 70 mm at G = 20
+    // MPa, 0.035 s runs, six seeds; docs/tools-in-soil.md §3).
     assert_eq!(
         ToolPreset::quick(),
         ToolPreset {
             name: "quick".into(),
             tool_scale: 0.2,
-            bin: bin(0.08, 0.05, 0.04, 3.0, 6e6),
+            bin: bin(0.14, 0.07, 0.04, 3.0, 20e6),
             tool_depth_m: 0.018,
             start_clearance_m: 0.006,
             max_overlap_fraction: 0.3,
             speed_m_s: 0.5,
-            duration_s: 0.05,
-            window_s: (0.015, 0.05),
+            duration_s: 0.035,
+            window_s: (0.01, 0.035),
             blocks: 8,
-            seeds: vec![1, 2, 3],
+            seeds: vec![1, 2, 3, 4, 5, 6],
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.4,
-            swing_bin: bin(0.09, 0.05, 0.03, 3.0, 6e6),
+            swing_bin: bin(0.09, 0.09, 0.03, 3.0, 20e6),
             body_depth_m: 0.015,
             wave_speed_m_s: 0.48,
             swing_duration_s: 0.25,
@@ -500,7 +502,7 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
             "wedges",
             "window_s",
             "[0.015, 0.2]",
-            &["wedges.window_s", "[0.015, 0.2]", "duration_s = 0.05"],
+            &["wedges.window_s", "[0.015, 0.2]", "duration_s = 0.035"],
         ),
         (
             "wedges",

@@ -50,10 +50,11 @@ pub struct ToolPreset {
 }
 
 impl ToolPreset {
-    /// About 7 minutes on two cores (measured: docs/tools-in-soil.md): k = 3 grains (3–9 mm),
-    /// G softened to 6 MPa (time step × 1.8), tools at 0.2 × paper size, 0.05 s runs at
-    /// 0.5 m/s (window 0.015–0.05 s). A pipeline check whose numbers are dominated by
-    /// grain-scale noise, not a converged result. The parse of
+    /// About 3–5 minutes (measured: docs/tools-in-soil.md), six packing seeds: k = 3 grains
+    /// (3–9 mm), Table 9 stiffness (G = 20 MPa), tools at 0.2 × paper size in a 140 × 70 mm bin
+    /// (the 80 × 50 mm bin jammed the soil ahead of the tool against the far wall), 0.035 s runs
+    /// at 0.5 m/s (window 0.01–0.035 s; the resistance still rises through it). A pipeline check
+    /// whose numbers are dominated by grain-scale noise, not a converged result. The parse of
     /// `validation/scenarios/experiments/tools_quick.toml`.
     pub fn quick() -> Self {
         embedded_tools(TOOLS_QUICK_TOML)
