@@ -45,9 +45,13 @@ pub struct PlaneBounds {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum WallShape {
     /// A plane through `point` with unit `normal` pointing to the side where particles live.
-    /// Spheres on the other side (centre behind the plane) are pushed out along `normal`.
-    /// With `bounds`, only spheres whose centre projects inside the rectangle touch it (the
-    /// rectangle's edges are not modelled: use a mesh where edges matter).
+    /// Unbounded, it is a half-space: spheres on the other side (centre behind the plane) are
+    /// pushed out along `normal`. With `bounds` it is a thin two-sided sheet: only spheres whose
+    /// centre projects inside the rectangle touch it, a sphere behind it is pushed back along
+    /// −`normal` (feature 1; the front is feature 0), and the rectangle's edges are not
+    /// modelled (use a mesh where edges matter). The sheet is what a lifting tube's face is: a
+    /// grain that flowed out under it and heaped up outside must be held outside, not pulled
+    /// through (`docs/repose.md`, "Apparatus").
     Plane {
         point: Vector3<f64>,
         normal: Vector3<f64>,
@@ -166,7 +170,12 @@ impl WallShape {
                 bounds,
             } => {
                 let offset = center - *point;
-                let distance = offset.dot(normal);
+                let signed_distance = offset.dot(normal);
+                let (key, side_normal, distance) = if bounds.is_some() && signed_distance < 0.0 {
+                    (1, -*normal, -signed_distance)
+                } else {
+                    (0, *normal, signed_distance)
+                };
                 let overlap = radius - distance;
                 if overlap <= -max_gap_m {
                     return;
@@ -180,9 +189,9 @@ impl WallShape {
                     }
                 }
                 emit(
-                    0,
+                    key,
                     SurfaceContact {
-                        normal: *normal,
+                        normal: side_normal,
                         overlap,
                         surface_velocity: Vector3::zeros(),
                     },
@@ -349,6 +358,29 @@ mod tests {
         wall.sphere_contacts(&Vector3::new(0.9, 0.4, 0.5), 1.0, 0.0, &mut |_, _| n += 1);
         wall.sphere_contacts(&Vector3::new(0.9, 0.6, 0.5), 1.0, 0.0, &mut |_, _| n += 1);
         assert_eq!(n, 1);
+    }
+
+    #[test]
+    fn rectangle_is_two_sided_and_plane_is_a_half_space() {
+        // A unit sphere with its centre 0.25 behind the z = 0 sheet: pushed back along −z with
+        // overlap 1 − 0.25 (feature 1), not pulled through with 1 + 0.25.
+        let behind = Vector3::new(0.1, 0.1, -0.25);
+        let mut sheet =
+            WallShape::rectangle(Vector3::zeros(), Vector3::z(), Vector3::x(), 1.0, 0.5).unwrap();
+        let mut got = Vec::new();
+        sheet.sphere_contacts(&behind, 1.0, 0.0, &mut |k, c| got.push((k, c)));
+        assert_eq!(got.len(), 1);
+        assert_eq!(got[0].0, 1);
+        assert_eq!(got[0].1.normal, -Vector3::z());
+        assert_eq!(got[0].1.overlap, 0.75);
+        // The unbounded plane is a half-space: the same sphere is pushed out along +z.
+        let mut floor = WallShape::plane(Vector3::zeros(), Vector3::z()).unwrap();
+        let mut got = Vec::new();
+        floor.sphere_contacts(&behind, 1.0, 0.0, &mut |k, c| got.push((k, c)));
+        assert_eq!(got.len(), 1);
+        assert_eq!(got[0].0, 0);
+        assert_eq!(got[0].1.normal, Vector3::z());
+        assert_eq!(got[0].1.overlap, 1.25);
     }
 
     #[test]

@@ -104,13 +104,40 @@ pub struct RunRecord {
     pub note: String,
 }
 
-/// Runs one design point at one seed and returns its record.
+/// Runs one design point at one seed and returns its record. A run that stops on a runtime
+/// guard (overlap, NaN, a fill that does not settle: [`SandfishError::Simulation`] or
+/// [`SandfishError::Numerical`]) is a result too: its record has no angle and the reason in
+/// `note`, so one failed run does not cost the table. Bad input is still an error.
 pub fn run_one(run: &DesignRun, preset: &ReposePreset, seed: u64) -> Result<RunRecord> {
-    let outcome = run_repose(&ReposeRun {
+    let outcome = match run_repose(&ReposeRun {
         factors: run.factors,
         preset: preset.clone(),
         seed,
-    })?;
+    }) {
+        Ok(outcome) => outcome,
+        Err(e @ (SandfishError::Simulation { .. } | SandfishError::Numerical { .. })) => {
+            let nan = f64::NAN;
+            return Ok(RunRecord {
+                id: run.id.clone(),
+                seed,
+                scale: preset.name.to_string(),
+                angle_deg: nan,
+                angle_se_deg: nan,
+                sector_sd_deg: nan,
+                left_deg: nan,
+                right_deg: nan,
+                pile_height_m: nan,
+                at_rest: false,
+                particles: 0,
+                time_step_s: nan,
+                steps: 0,
+                wall_s: 0.0,
+                us_per_particle_step: nan,
+                note: e.to_string(),
+            });
+        }
+        Err(e) => return Err(e),
+    };
     let (angle, se, sd, left, right, height, note) = match &outcome.measurement {
         Ok(m) => (
             m.mean_angle_deg,
