@@ -51,6 +51,7 @@ pub struct WorldBuilder {
     gravity: Vector3<f64>,
     time_step: Option<f64>,
     integrator: Integrator,
+    rolling_resistance: rolling::RollingResistance,
     skin_m: Option<f64>,
     sort_by_cell: bool,
     max_overlap_fraction: f64,
@@ -76,6 +77,7 @@ impl WorldBuilder {
             gravity: Vector3::zeros(),
             time_step: None,
             integrator: Integrator::VelocityVerlet,
+            rolling_resistance: rolling::RollingResistance::Constraint,
             skin_m: None,
             sort_by_cell: true,
             max_overlap_fraction: DEFAULT_MAX_OVERLAP_FRACTION,
@@ -124,6 +126,12 @@ impl WorldBuilder {
     /// The fixed time step (s), required.
     pub fn time_step(&mut self, dt: f64) -> &mut Self {
         self.time_step = Some(dt);
+        self
+    }
+
+    /// How rolling resistance is applied (default: the constraint form).
+    pub fn rolling_resistance(&mut self, model: rolling::RollingResistance) -> &mut Self {
+        self.rolling_resistance = model;
         self
     }
 
@@ -299,6 +307,7 @@ impl WorldBuilder {
             time: 0.0,
             steps: 0,
             integrator: self.integrator,
+            rolling_resistance: self.rolling_resistance,
             neighbour: NeighbourSettings {
                 skin_m,
                 sort_by_cell: self.sort_by_cell,
@@ -503,6 +512,8 @@ pub struct World {
     time: f64,
     steps: u64,
     integrator: Integrator,
+    /// How rolling resistance is applied (constraint or EDEM's explicit torque).
+    rolling_resistance: rolling::RollingResistance,
     neighbour: NeighbourSettings,
     max_overlap_fraction: f64,
     max_radius_m: f64,
@@ -720,14 +731,25 @@ impl World {
         s.rolling_torque.resize(p.len(), Vector3::zeros());
         for (i, &capacity) in s.rolling_capacity.iter().enumerate() {
             if capacity > 0.0 {
-                let spin = rolling::predicted_spin(
-                    p.angular_velocity[i],
-                    p.torque[i],
-                    p.inv_inertia[i],
-                    spin_horizon,
-                );
-                let tau =
-                    rolling::rolling_resistance_torque(capacity, spin, p.inertia[i], spin_horizon);
+                let tau = match self.rolling_resistance {
+                    rolling::RollingResistance::Constraint => {
+                        let spin = rolling::predicted_spin(
+                            p.angular_velocity[i],
+                            p.torque[i],
+                            p.inv_inertia[i],
+                            spin_horizon,
+                        );
+                        rolling::rolling_resistance_torque(
+                            capacity,
+                            spin,
+                            p.inertia[i],
+                            spin_horizon,
+                        )
+                    }
+                    rolling::RollingResistance::ExplicitTorque => {
+                        rolling::explicit_rolling_torque(capacity, p.angular_velocity[i])
+                    }
+                };
                 p.torque[i] += tau;
                 s.rolling_torque[i] = tau;
             }
@@ -1074,6 +1096,16 @@ impl World {
     /// The integration scheme.
     pub fn integrator(&self) -> Integrator {
         self.integrator
+    }
+
+    /// How rolling resistance is applied.
+    pub fn rolling_resistance(&self) -> rolling::RollingResistance {
+        self.rolling_resistance
+    }
+
+    /// Switches how rolling resistance is applied from the next step on.
+    pub fn set_rolling_resistance(&mut self, model: rolling::RollingResistance) {
+        self.rolling_resistance = model;
     }
 
     /// Neighbour-search settings in use.

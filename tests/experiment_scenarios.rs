@@ -5,6 +5,7 @@
 //! never panic.
 
 use proptest::prelude::*;
+use sandfish::contact::rolling::RollingResistance;
 use sandfish::experiments::experiment_files::{
     EMBEDDED_EXPERIMENT_FILES, ExperimentKind, REPOSE_QUICK_TOML, ReposeExperiment,
     TOOLS_QUICK_TOML, experiment_kind,
@@ -105,6 +106,7 @@ fn repose_expected(name: &str, k: f64, time_step: TimeStepRule, sectors: usize) 
         rest_max_s: 0.5,
         check_interval_s: 0.005,
         sectors,
+        rolling_resistance: RollingResistance::Constraint,
     }
 }
 

@@ -125,10 +125,14 @@ fn table9_set_at_quick_scale_stands_as_a_column() {
 
 #[test]
 fn plackett_burman_runs_1_to_6_at_quick_scale() {
-    insta::assert_snapshot!(run_and_check(&["pb01", "pb02", "pb03", "pb04", "pb05", "pb06"]));
+    insta::assert_snapshot!(run_and_check(&[
+        "pb01", "pb02", "pb03", "pb04", "pb05", "pb06"
+    ]));
 }
 
 #[test]
 fn plackett_burman_runs_7_to_12_at_quick_scale() {
-    insta::assert_snapshot!(run_and_check(&["pb07", "pb08", "pb09", "pb10", "pb11", "pb12"]));
+    insta::assert_snapshot!(run_and_check(&[
+        "pb07", "pb08", "pb09", "pb10", "pb11", "pb12"
+    ]));
 }

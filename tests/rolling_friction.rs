@@ -24,6 +24,7 @@ use plane::{G, glass, sphere_on_plane, state, static_overlap, tilt};
 use sandfish::contact::CohesionModel;
 use sandfish::contact::hertz::{damping_beta, damping_coefficient};
 use sandfish::contact::mindlin::mindlin_tangential_stiffness;
+use sandfish::contact::rolling::{RollingResistance, explicit_rolling_torque};
 use sandfish::material::{InteractionPair, effective_shear_modulus};
 use sandfish::timestep::rayleigh_time_step;
 use sandfish::world::World;
@@ -264,4 +265,59 @@ fn sphere_rests_below_and_rolls_above_tan_theta_mu_r() {
             "sphere did not roll: {dist:e} m"
         );
     }
+}
+
+#[test]
+fn explicit_torque_is_the_cdt_opposite_to_the_current_spin() {
+    let spin = Vector3::new(3.0, -4.0, 0.0);
+    // Magnitude C, direction −ω̂ (|ω| = 5); one rounding of ω·(C/|ω|) per component.
+    let tau = explicit_rolling_torque(2.0, spin);
+    assert!((tau - Vector3::new(-1.2, 1.6, 0.0)).norm() <= 4.0 * f64::EPSILON);
+    assert_eq!(
+        explicit_rolling_torque(2.0, Vector3::zeros()),
+        Vector3::zeros()
+    );
+}
+
+#[test]
+fn explicit_torque_variant_creeps_where_the_constraint_holds() {
+    // The incline of `sphere_rests_below_and_rolls_above_tan_theta_mu_r` (tan θ = 0.98 μ_r),
+    // switched to EDEM's explicit torque after the same quasi-static ramp: at rest the torque
+    // is zero, gravity spins the sphere up by T dt/I, the next step's torque −μ_r N ℓ ω̂
+    // overshoots, and the spin chatters about zero instead of staying there. The sphere moves
+    // down the slope although tan θ < μ_r: the behaviour the constraint form removes
+    // (docs/contact-models.md §Rolling), kept as an option to compare with EDEM.
+    let c = resting();
+    let dt = dt();
+    let m_t = c.mass * c.inertia / (c.inertia + c.mass * c.lever * c.lever);
+    let period = 2.0 * std::f64::consts::PI * (m_t / c.s_t).sqrt();
+    let ramp = (60.0 * period / dt) as u64;
+    let tan = 0.98 * MU_R;
+    let mut world = sphere_on_incline(tan, ramp);
+    hold(&mut world, ramp);
+    world.set_rolling_resistance(RollingResistance::ExplicitTorque);
+    assert_eq!(
+        world.rolling_resistance(),
+        RollingResistance::ExplicitTorque
+    );
+    let long = (0.1 / dt) as u64;
+    let (creep, _, t, max_spin) = hold(&mut world, long);
+    // Scale of the chatter: one step's spin-up T dt/I with T = ℓ m g sin θ.
+    let theta = tan.atan();
+    let chatter = c.lever * c.mass * G * theta.sin() * dt / c.inertia;
+    println!(
+        "explicit torque, tan θ = 0.98 μ_r: moved {creep:.3e} m in {t:.3} s, max |ω| \
+         {max_spin:.3e} rad/s (one step's spin-up {chatter:.3e} rad/s)"
+    );
+    // Measured: 1.1e-7 m in 0.1 s, max |ω| 2 × T dt/I. The constraint's bound for the same hold
+    // is below 1e-15 m (the test above), so 1e-9 m (100× below the measured creep) separates
+    // the two behaviours with room for another platform's rounding.
+    assert!(
+        creep > 1e-9,
+        "explicit torque held the sphere: moved {creep:e} m"
+    );
+    assert!(
+        max_spin >= 0.5 * chatter,
+        "no chatter: max |ω| {max_spin:e}"
+    );
 }

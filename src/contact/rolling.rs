@@ -8,6 +8,22 @@
 //! of the step is known, applies [`rolling_resistance_torque`] to the particle.
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// How the World applies the rolling resistance of a particle's contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RollingResistance {
+    /// [`rolling_resistance_torque`]: the constant directional torque while rolling, a
+    /// static-friction-like hold below it (sandfish's default; no creep at rest).
+    #[default]
+    Constraint,
+    /// [`explicit_rolling_torque`]: the constant directional torque opposite to the current
+    /// spin, applied explicitly as EDEM's manual states it; at rest it reverses every step and a
+    /// grain under a holdable torque creeps (docs/contact-models.md §Rolling). For comparison
+    /// with EDEM (docs/repose.md, "Results and investigation").
+    ExplicitTorque,
+}
 
 /// Rolling capacity of one contact on one body (N·m): μ_r N R, the magnitude of EDEM's constant
 /// directional torque −μ_r N R ω̂ while the body rolls. `load` is the normal force N the
@@ -55,5 +71,18 @@ pub fn rolling_resistance_torque(
         -predicted_spin * stopping
     } else {
         -predicted_spin * (capacity / spin)
+    }
+}
+
+/// EDEM's constant directional torque applied explicitly: τ = −C ω/|ω| with the body's current
+/// spin ω, and zero for a body that does not spin (EDEM 2018 Theory Reference Guide, rolling
+/// friction "type A"; Ai et al. 2011, model A).
+#[inline]
+pub fn explicit_rolling_torque(capacity: f64, spin: Vector3<f64>) -> Vector3<f64> {
+    let norm = spin.norm();
+    if norm > 0.0 {
+        -spin * (capacity / norm)
+    } else {
+        Vector3::zeros()
     }
 }

@@ -10,6 +10,7 @@
 //! `src/scenario/`: plain serde types with `deny_unknown_fields`, then range checks whose errors
 //! name the TOML path (`apparatus.lift_speed_m_s`), the value and the allowed range. Never a panic.
 
+use crate::contact::rolling::RollingResistance;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -226,6 +227,9 @@ struct ReposeFactorsSection {
 struct GrainsSection {
     coarse_grain_k: f64,
     fill_packing_fraction: f64,
+    /// `constraint` (default) or `explicit_torque`.
+    #[serde(default)]
+    rolling_resistance: RollingResistance,
 }
 
 /// `[apparatus]`.
@@ -463,6 +467,7 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
             rest_max_s: c.rest_max_s,
             check_interval_s: c.check_interval_s,
             sectors,
+            rolling_resistance: g.rolling_resistance,
         },
     })
 }

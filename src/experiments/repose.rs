@@ -16,6 +16,7 @@ use crate::analysis::repose_angle::{
     PileParticle, ReposeMeasurement, ReposeOptions, measure_repose_angle,
 };
 use crate::coarse_grain::{CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain};
+use crate::contact::rolling::RollingResistance;
 use crate::contact::{CohesionModel, ContactParams};
 use crate::factory::{FillSpec, FillTarget, Region, SizeDistribution, fill_region};
 use crate::material::{InteractionPair, Material};
@@ -270,6 +271,9 @@ pub struct ReposePreset {
     pub check_interval_s: f64,
     /// Azimuth sectors of the angle measurement.
     pub sectors: usize,
+    /// How rolling resistance is applied (the default constraint, or EDEM's explicit torque
+    /// for comparison).
+    pub rolling_resistance: RollingResistance,
 }
 
 impl ReposePreset {
@@ -456,6 +460,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     // The pile spreads to a few cylinder radii; the grid covers ±6 R and the fill height.
     let half = 6.0 * preset.cylinder_radius_m;
     b.time_step(dt)
+        .rolling_resistance(preset.rolling_resistance)
         .gravity(Vector3::new(0.0, 0.0, -GRAVITY_M_S2))
         .max_impact_velocity(preset.max_impact_velocity_m_s)
         .domain(
