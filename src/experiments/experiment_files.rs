@@ -505,7 +505,7 @@ impl ReposeExperiment {
         };
         format!(
             "repose experiment `{}`: {}\n\
-             grains: k = {} (diameters {}/{}/{} mm), fill solid fraction {}\n\
+             grains: k = {} (diameters {}/{}/{} mm), fill solid fraction {}, rolling resistance {:?}\n\
              apparatus: cylinder radius {} m ({} faces), fill {} m + {} m headroom, lift {} m/s\n\
              time step: {step}\n\
              criteria: settle < {} m/s (≤ {} s), rest < {} m/s (≤ {} s), every {} s; {} sectors\n\
@@ -517,6 +517,7 @@ impl ReposeExperiment {
             2.0 * p.coarse_grain_k,
             3.0 * p.coarse_grain_k,
             p.fill_packing_fraction,
+            p.rolling_resistance,
             p.cylinder_radius_m,
             p.cylinder_faces,
             p.fill_height_m,
