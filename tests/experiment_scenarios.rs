@@ -180,11 +180,14 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.4,
-            swing_bin: bin(0.09, 0.09, 0.03, 3.0, 20e6),
-            body_depth_m: 0.015,
+            swing_bin: bin(0.2, 0.09, 0.03, 3.0, 20e6),
+            body_depth_m: 0.008,
             wave_speed_m_s: 0.48,
             swing_duration_s: 0.25,
             swing_analysis_start_s: 0.05,
+            swing_slip: 0.5,
+            swing_ramp_s: 0.05,
+            swing_amplitude_wavelength_ratio: 0.25,
         }
     );
     assert_eq!(
@@ -204,11 +207,14 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.6,
-            swing_bin: bin(0.13, 0.07, 0.04, 3.0, 20e6),
+            swing_bin: bin(0.23, 0.07, 0.04, 3.0, 20e6),
             body_depth_m: 0.02,
             wave_speed_m_s: 0.36,
             swing_duration_s: 0.3,
             swing_analysis_start_s: 0.1,
+            swing_slip: 0.5,
+            swing_ramp_s: 0.1,
+            swing_amplitude_wavelength_ratio: 0.25,
         }
     );
     assert_eq!(
@@ -228,11 +234,14 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.25,
             body_scale: 1.0,
-            swing_bin: bin(0.22, 0.12, 0.05, 1.0, 20e6),
+            swing_bin: bin(0.43, 0.12, 0.05, 1.0, 20e6),
             body_depth_m: 0.025,
-            wave_speed_m_s: 0.3,
+            wave_speed_m_s: 0.6,
             swing_duration_s: 0.6,
             swing_analysis_start_s: 0.2,
+            swing_slip: 0.5,
+            swing_ramp_s: 0.1,
+            swing_amplitude_wavelength_ratio: 0.25,
         }
     );
 }
@@ -564,6 +573,24 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
             "wave_speed_m_s",
             "-0.48",
             &["swing.wave_speed_m_s", "-0.48"],
+        ),
+        (
+            "swing",
+            "slip",
+            "1.5",
+            &["swing.slip", "1.5", "[0, 1]"],
+        ),
+        (
+            "swing",
+            "ramp_s",
+            "0.2",
+            &["swing.ramp_s", "0.2", "swing.analysis_start_s"],
+        ),
+        (
+            "swing",
+            "amplitude_wavelength_ratio",
+            "0.7",
+            &["swing.amplitude_wavelength_ratio", "0.7", "(0, 0.5]"],
         ),
         (
             "",

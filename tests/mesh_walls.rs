@@ -936,6 +936,7 @@ fn world_swinging_sandfish_cheek_kicks_a_grain() {
         wavelength_m: p.wavelength_m,
         wave_speed_m_s: 0.3,
         advance_speed_m_s: 0.0,
+        ramp_s: 0.0,
     };
     let v_wall = wave.centreline_vy(-p.wavelength_m, 0.0);
     assert!((v_wall - 0.03 * 52.3599 * 0.3).abs() < 1e-4);

@@ -227,6 +227,7 @@ fn sandfish_body_follows_equation_2_and_moves_by_equation_1() {
         wavelength_m: p.wavelength_m,
         wave_speed_m_s: 0.3,
         advance_speed_m_s: 0.0,
+        ramp_s: 0.0,
     };
     let mut moving = MovingMesh::new(m.clone(), Motion::TravellingWave(wave), 3e-3, 1e-3).unwrap();
     for &t in &[0.0, 0.013, 0.1, 0.37] {

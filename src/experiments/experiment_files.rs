@@ -593,6 +593,9 @@ struct SwingSection {
     wave_speed_m_s: f64,
     duration_s: f64,
     analysis_start_s: f64,
+    slip: f64,
+    ramp_s: f64,
+    amplitude_wavelength_ratio: f64,
     soil_bin: SoilBinSection,
 }
 
@@ -766,6 +769,34 @@ fn validate_tools(file: ToolsFile) -> Result<ToolPreset> {
         ));
     }
 
+    if !(s.slip.is_finite() && (0.0..=1.0).contains(&s.slip)) {
+        return Err(SandfishError::invalid(
+            "swing.slip",
+            s.slip,
+            "[0, 1] (advance speed (1 − slip) × wave speed)",
+        ));
+    }
+    if !(s.ramp_s.is_finite() && s.ramp_s >= 0.0 && s.ramp_s <= s.analysis_start_s) {
+        return Err(SandfishError::invalid(
+            "swing.ramp_s",
+            s.ramp_s,
+            format!(
+                "[0, swing.analysis_start_s = {}] (the analysis starts after the ramp)",
+                s.analysis_start_s
+            ),
+        ));
+    }
+    if !(s.amplitude_wavelength_ratio.is_finite()
+        && s.amplitude_wavelength_ratio > 0.0
+        && s.amplitude_wavelength_ratio <= 0.5)
+    {
+        return Err(SandfishError::invalid(
+            "swing.amplitude_wavelength_ratio",
+            s.amplitude_wavelength_ratio,
+            "(0, 0.5] (the paper: 0.25 ± 0.07)",
+        ));
+    }
+
     Ok(ToolPreset {
         name: file.name,
         tool_scale: w.tool_scale,
@@ -786,6 +817,9 @@ fn validate_tools(file: ToolsFile) -> Result<ToolPreset> {
         wave_speed_m_s: s.wave_speed_m_s,
         swing_duration_s: s.duration_s,
         swing_analysis_start_s: s.analysis_start_s,
+        swing_slip: s.slip,
+        swing_ramp_s: s.ramp_s,
+        swing_amplitude_wavelength_ratio: s.amplitude_wavelength_ratio,
     })
 }
 
@@ -810,7 +844,7 @@ impl ToolPreset {
             "tools experiment `{}`\n\
              soil bin: {} × {} m, bed {} m, k = {}, G = {} Pa, step {} × Rayleigh\n\
              wedges: scale {}, tip {} m deep, {} m/s for {} s, window {:?} s, {} blocks, angles {:?}°\n\
-             swing: body scale {}, {} m deep, wave {} m/s for {} s (averages from {} s), bin {} × {} m, bed {} m\n\
+             swing: body scale {}, {} m deep, wave {} m/s (A/λ {}, slip {}, ramp {} s) for {} s (averages from {} s), bin {} × {} m, bed {} m\n\
              seeds {:?}, overlap limit {} of the smaller radius\n",
             self.name,
             b.length_m,
@@ -829,6 +863,9 @@ impl ToolPreset {
             self.body_scale,
             self.body_depth_m,
             self.wave_speed_m_s,
+            self.swing_amplitude_wavelength_ratio,
+            self.swing_slip,
+            self.swing_ramp_s,
             self.swing_duration_s,
             self.swing_analysis_start_s,
             s.length_m,

@@ -47,6 +47,14 @@ pub struct ToolPreset {
     pub wave_speed_m_s: f64,
     pub swing_duration_s: f64,
     pub swing_analysis_start_s: f64,
+    /// Lateral slip s of the swimming body: it advances at u = (1 − s) v (0: along its own
+    /// track, 1: swinging in place).
+    pub swing_slip: f64,
+    /// Ramp-in time of the wave amplitude (s): smooth start from rest (0: impulsive).
+    pub swing_ramp_s: f64,
+    /// Wave amplitude over wavelength A/λ of the body (eq. (2): 30/120 = 0.25; the paper's
+    /// range 0.25 ± 0.07).
+    pub swing_amplitude_wavelength_ratio: f64,
 }
 
 impl ToolPreset {

@@ -12,6 +12,10 @@ use crate::Result;
 use crate::geometry::motion::{Motion, TravellingWave};
 use crate::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
 
+/// Length of the analysed front flank segment, in wavelengths (the phase span of its
+/// sections is 360° × this).
+pub const FLANK_SEGMENT_WAVELENGTHS: f64 = 0.25;
+
 /// Flank pressures of one swing run and their periodicity analysis.
 #[derive(Debug, Clone)]
 pub struct SwingResult {
@@ -19,6 +23,9 @@ pub struct SwingResult {
     pub wave_frequency_hz: f64,
     /// Samples: time (s), left and right lateral flank pressure (Pa).
     pub samples: Vec<(f64, f64, f64)>,
+    /// Bin means of the samples over 1/16 of a period: time at the bin centre (s), left and
+    /// right pressure (Pa); the input of the fits.
+    pub binned: Vec<(f64, f64, f64)>,
     /// Fraction of each flank's area in contact, per sample.
     pub contact_fraction: Vec<(f64, f64)>,
     /// Analysis over [analysis_start, end]: the best-fitting frequency of each flank (Hz).
@@ -42,6 +49,34 @@ pub struct FlankFit {
     pub r_squared: f64,
     /// Mean contact-area fraction over the analysis interval.
     pub mean_contact_fraction: f64,
+}
+
+/// Bins per wave period of the fitted bin means.
+pub const BINS_PER_PERIOD: f64 = 16.0;
+
+/// Means of `y` over consecutive bins [t₀ + i w, t₀ + (i + 1) w) (bins without samples are
+/// skipped); returns bin centres and means.
+pub fn bin_means(t: &[f64], y: &[f64], t0: f64, width: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut tc, mut m) = (Vec::new(), Vec::new());
+    let mut current: Option<(i64, f64, usize)> = None;
+    for (&ti, &yi) in t.iter().zip(y) {
+        let bin = ((ti - t0) / width).floor() as i64;
+        match current {
+            Some((b, sum, n)) if b == bin => current = Some((b, sum + yi, n + 1)),
+            _ => {
+                if let Some((b, sum, n)) = current {
+                    tc.push(t0 + (b as f64 + 0.5) * width);
+                    m.push(sum / n as f64);
+                }
+                current = Some((bin, yi, 1));
+            }
+        }
+    }
+    if let Some((b, sum, n)) = current {
+        tc.push(t0 + (b as f64 + 0.5) * width);
+        m.push(sum / n as f64);
+    }
+    (tc, m)
 }
 
 /// Least-squares fit of a + b cos ωt + c sin ωt; returns (a, b, c, R²).
@@ -98,7 +133,7 @@ pub fn body_params(preset: &ToolPreset) -> SandfishBodyParams {
     let d = SandfishBodyParams::default();
     let s = preset.body_scale;
     SandfishBodyParams {
-        amplitude_m: d.amplitude_m * s,
+        amplitude_m: preset.swing_amplitude_wavelength_ratio * d.wavelength_m * s,
         wavelength_m: d.wavelength_m * s,
         body_length_m: d.body_length_m * s,
         width_m: d.width_m * s,
@@ -108,8 +143,9 @@ pub fn body_params(preset: &ToolPreset) -> SandfishBodyParams {
     }
 }
 
-/// Swing the body in place (advance speed 0: the wave runs along the body at v, each section
-/// moves laterally by eq. (1)) in `bed`, centred in the bin, at the preset's depth.
+/// Swim the body through `bed` by eq. (1): the wave runs along the body at v, each section
+/// moves laterally by it (amplitude ramped in over `swing_ramp_s`), and the body advances at
+/// u = (1 − slip) v; centred in the bin half-way through the run, at the preset's depth.
 pub fn run_swing(
     preset: &ToolPreset,
     bed: &SettledBed,
@@ -123,12 +159,15 @@ pub fn run_swing(
         amplitude_m: params.amplitude_m,
         wavelength_m: params.wavelength_m,
         wave_speed_m_s: preset.wave_speed_m_s,
-        advance_speed_m_s: 0.0,
+        advance_speed_m_s: (1.0 - preset.swing_slip) * preset.wave_speed_m_s,
+        ramp_s: preset.swing_ramp_s,
     };
     let f0 = preset.wave_speed_m_s / params.wavelength_m;
     let spec = ToolRunSpec {
         start_offset_m: Vector3::new(
-            0.5 * (bed.length_m + params.body_length_m),
+            // Centred in the bin half-way through the run: the head starts u T/2 behind the
+            // centred position.
+            0.5 * (bed.length_m + params.body_length_m - wave.advance_speed_m_s * preset.swing_duration_s),
             0.5 * bed.width_m,
             bed.surface_z_m - preset.body_depth_m,
         ),
@@ -142,12 +181,20 @@ pub fn run_swing(
         vtk,
     };
     let rec = run_tool(bed, model, &body, &spec, progress)?;
-    // Flanks from the body-frame normals: left n_y < −0.5, right n_y > 0.5 (cheeks; top and
-    // bottom have n ≈ ±z).
+    // Flanks from the body-frame normals: left n_y < −0.5, right n_y > 0.5 (top and bottom have
+    // n ≈ ±z), on the front λ/4 of the body (head cheeks and neck, centroid x > −λ/4; the tip
+    // is at x = 0). Why not the whole flank: along a body of 1/0.7 wavelengths the sections'
+    // phases kx₀ span 515°, so the pushing and the retreating parts of one flank cancel in its
+    // total; over λ/4 they span 90° and the segment pushes and retreats as one, like the cheeks
+    // of the paper's §3.2.3 (docs/tools-in-soil.md §7).
     let nt = body.triangles().len();
+    let front = |t: usize| {
+        let [a, b, c] = body.triangle_vertices(t);
+        (a.x + b.x + c.x) / 3.0 > -FLANK_SEGMENT_WAVELENGTHS * params.wavelength_m
+    };
     let side = |t: usize| body.normal(t).y;
-    let left: Vec<usize> = (0..nt).filter(|&t| side(t) < -0.5).collect();
-    let right: Vec<usize> = (0..nt).filter(|&t| side(t) > 0.5).collect();
+    let left: Vec<usize> = (0..nt).filter(|&t| front(t) && side(t) < -0.5).collect();
+    let right: Vec<usize> = (0..nt).filter(|&t| front(t) && side(t) > 0.5).collect();
     let area = |set: &[usize]| set.iter().map(|&t| body.triangle_area(t)).sum::<f64>();
     let (a_left, a_right) = (area(&left), area(&right));
     let mut samples = Vec::new();
@@ -174,8 +221,14 @@ pub fn run_swing(
     let yr: Vec<f64> = chosen.iter().map(|&i| samples[i].2).collect();
     let cl: Vec<f64> = chosen.iter().map(|&i| contact_fraction[i].0).collect();
     let cr: Vec<f64> = chosen.iter().map(|&i| contact_fraction[i].1).collect();
-    let left_fit = analyse_flank(&t, &yl, &cl, f0);
-    let right_fit = analyse_flank(&t, &yr, &cr, f0);
+    // The fits see bin means over 1/BINS_PER_PERIOD of a period: single grain contacts last
+    // a few hundred steps and would otherwise dominate the variance.
+    let width = 1.0 / (f0 * BINS_PER_PERIOD);
+    let (tb, ylb) = bin_means(&t, &yl, preset.swing_analysis_start_s, width);
+    let (_, yrb) = bin_means(&t, &yr, preset.swing_analysis_start_s, width);
+    let left_fit = analyse_flank(&tb, &ylb, &cl, f0);
+    let right_fit = analyse_flank(&tb, &yrb, &cr, f0);
+    let binned = tb.iter().zip(ylb.iter().zip(&yrb)).map(|(&t, (&l, &r))| (t, l, r)).collect();
     let mut dphi = (right_fit.phase_rad - left_fit.phase_rad).to_degrees();
     while dphi > 180.0 {
         dphi -= 360.0;
@@ -186,6 +239,7 @@ pub fn run_swing(
     Ok(SwingResult {
         wave_frequency_hz: f0,
         samples,
+        binned,
         contact_fraction,
         left: left_fit,
         right: right_fit,
@@ -208,6 +262,13 @@ mod tests {
             .map(|&t| 100.0 + 20.0 * (2.0 * std::f64::consts::PI * f * t - 0.7).cos())
             .collect();
         let fit = analyse_flank(&t, &y, &[], f);
+        // 400 samples at 0.5 ms in 10 ms bins starting half a sample early (no sample on a
+        // bin edge): 20 bins of 20 samples each.
+        let (tb, yb) = bin_means(&t, &y, 0.1 - 2.5e-4, 0.01);
+        assert_eq!(tb.len(), 20);
+        assert!((tb[0] - (0.1 - 2.5e-4 + 0.005)).abs() < 1e-12);
+        let mean0 = y[..20].iter().sum::<f64>() / 20.0;
+        assert!((yb[0] - mean0).abs() < 1e-9);
         // Exact data: the fit is exact to round-off; the scan grid is 0.01 f.
         assert!((fit.dominant_frequency_hz - f).abs() < 0.011 * f);
         assert!((fit.amplitude_pa - 20.0).abs() < 1e-9);

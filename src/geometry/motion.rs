@@ -16,7 +16,14 @@ use std::f64::consts::PI;
 /// x = x₀ + u t, y = y₀ + A [sin(k (x₀ + v t)) − sin(k x₀)], z = z₀, with k = 2π/λ,
 /// so each cross-section (x₀ = const) follows the centreline laterally. With u = v the body
 /// advances along its own fixed path y = A sin(k x) (no lateral slip), the serpentine motion
-/// eq. (1) describes; with u = 0 it swings in place.
+/// eq. (1) describes; with u = 0 it swings in place; 0 < u < v is swimming with lateral slip
+/// s = 1 − u/v.
+///
+/// Smooth start: with a ramp time T_r > 0 the lateral displacement is multiplied by
+/// r(t) = ½ (1 − cos(π t/T_r)) for t < T_r (1 afterwards), so the body starts at rest in the
+/// shape of eq. (2) and reaches the full wave after T_r with continuous velocity:
+/// y = y₀ + r(t) A [sin(k (x₀ + v t)) − sin(k x₀)],
+/// ∂y/∂t = r'(t) A [sin(k (x₀ + v t)) − sin(k x₀)] + r(t) A k v cos(k (x₀ + v t)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TravellingWave {
     /// Amplitude A (m).
@@ -27,6 +34,8 @@ pub struct TravellingWave {
     pub wave_speed_m_s: f64,
     /// Forward speed u of the whole body along +x (m/s).
     pub advance_speed_m_s: f64,
+    /// Ramp-in time T_r of the lateral displacement (s); 0: the full wave from t = 0.
+    pub ramp_s: f64,
 }
 
 impl TravellingWave {
@@ -44,6 +53,28 @@ impl TravellingWave {
     pub fn centreline_vy(&self, x0: f64, t: f64) -> f64 {
         let k = self.wavenumber();
         self.amplitude_m * k * self.wave_speed_m_s * (k * (x0 + self.wave_speed_m_s * t)).cos()
+    }
+
+    /// Ramp factor r(t) = ½ (1 − cos(π t/T_r)) for 0 ≤ t < T_r, 1 afterwards, and dr/dt.
+    pub fn ramp(&self, t: f64) -> (f64, f64) {
+        if self.ramp_s > 0.0 && t < self.ramp_s {
+            let a = PI * t.max(0.0) / self.ramp_s;
+            (0.5 * (1.0 - a.cos()), 0.5 * PI / self.ramp_s * a.sin())
+        } else {
+            (1.0, 0.0)
+        }
+    }
+
+    /// Lateral displacement of the section x₀ from its t = 0 position (m).
+    pub fn lateral_displacement(&self, x0: f64, t: f64) -> f64 {
+        self.ramp(t).0 * (self.centreline_y(x0, t) - self.centreline_y(x0, 0.0))
+    }
+
+    /// Lateral velocity of the section x₀ (m/s), the analytic d/dt of
+    /// [`TravellingWave::lateral_displacement`].
+    pub fn lateral_velocity(&self, x0: f64, t: f64) -> f64 {
+        let (r, dr) = self.ramp(t);
+        dr * (self.centreline_y(x0, t) - self.centreline_y(x0, 0.0)) + r * self.centreline_vy(x0, t)
     }
 }
 
@@ -100,6 +131,13 @@ impl Motion {
                 finite("motion.amplitude_m", w.amplitude_m)?;
                 finite("motion.wave_speed_m_s", w.wave_speed_m_s)?;
                 finite("motion.advance_speed_m_s", w.advance_speed_m_s)?;
+                if !(w.ramp_s.is_finite() && w.ramp_s >= 0.0) {
+                    return Err(SandfishError::invalid(
+                        "motion.ramp_s",
+                        w.ramp_s,
+                        "a finite time >= 0 in seconds",
+                    ));
+                }
                 if !(w.wavelength_m.is_finite() && w.wavelength_m > 0.0) {
                     return Err(SandfishError::invalid(
                         "motion.wavelength_m",
@@ -129,7 +167,7 @@ impl Motion {
             } => origin + Rotation3::from_axis_angle(axis, omega_rad_s * t) * (x0 - origin),
             Motion::TravellingWave(w) => Vector3::new(
                 x0.x + w.advance_speed_m_s * t,
-                x0.y + w.centreline_y(x0.x, t) - w.centreline_y(x0.x, 0.0),
+                x0.y + w.lateral_displacement(x0.x, t),
                 x0.z,
             ),
         }
@@ -144,7 +182,7 @@ impl Motion {
                 axis, omega_rad_s, ..
             } => (axis.into_inner() * *omega_rad_s).cross(&(self.position(x0, t) - self.origin())),
             Motion::TravellingWave(w) => {
-                Vector3::new(w.advance_speed_m_s, w.centreline_vy(x0.x, t), 0.0)
+                Vector3::new(w.advance_speed_m_s, w.lateral_velocity(x0.x, t), 0.0)
             }
         }
     }
@@ -269,6 +307,14 @@ mod tests {
             wavelength_m: 0.12,
             wave_speed_m_s: 0.3,
             advance_speed_m_s: 0.3,
+            ramp_s: 0.0,
+        });
+        let ramped = Motion::TravellingWave(TravellingWave {
+            amplitude_m: 0.03,
+            wavelength_m: 0.12,
+            wave_speed_m_s: 0.3,
+            advance_speed_m_s: 0.15,
+            ramp_s: 0.4,
         });
         let rot = Motion::Rotation {
             origin: Vector3::new(0.1, 0.0, 0.0),
@@ -276,8 +322,8 @@ mod tests {
             omega_rad_s: 2.0,
         };
         let x0 = Vector3::new(0.037, -0.01, 0.02);
-        for m in [wave, rot] {
-            for &t in &[0.0, 0.05, 0.311] {
+        for m in [wave, ramped, rot] {
+            for &t in &[0.0, 0.05, 0.311, 0.5] {
                 let h = 1e-6;
                 let fd = (m.position(&x0, t + h) - m.position(&x0, t - h)) / (2.0 * h);
                 // Central difference error ~ h² |x'''|/6 ≈ 1e-12·(A k³ v³ ≈ 1e2) ≪ 1e-8;

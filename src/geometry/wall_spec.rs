@@ -136,6 +136,7 @@ impl MeshWallSpec {
                 wavelength_m: w.wavelength_m,
                 wave_speed_m_s: w.wave_speed_m_s,
                 advance_speed_m_s: w.advance_speed_m_s,
+                ramp_s: 0.0,
             }),
             None => Motion::Fixed,
         };

@@ -516,12 +516,17 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
     if let Some(Ok((sw, bed))) = &study.swing {
         let _ = writeln!(
             md,
-            "### Swinging sandfish body (Figure 8)\n\nBody at {} × the generated size, swinging in place \
-             by eq. (1) (wave speed {} m/s, v/λ = {:.3} Hz), {} mm deep in a {:.0} × {:.0} mm bed of {} \
-             grains; lateral flank pressure sampled every 4 steps, analysed from {} s.\n",
+            "### Swinging sandfish body (Figure 8)\n\nBody at {} × the generated size (A/λ = {}), \
+             swimming by eq. (1): wave speed {} m/s (v/λ = {:.3} Hz), advance (1 − {}) × v, amplitude \
+             ramped in over {} s; {} mm deep in a {:.0} × {:.0} mm bed of {} grains. Lateral pressure \
+             on the left and right flanks of the front λ/4 (head cheeks and neck), sampled every 4 \
+             steps, fitted as means over 1/16-period bins from {} s (docs/tools-in-soil.md §7).\n",
             p.body_scale,
+            p.swing_amplitude_wavelength_ratio,
             p.wave_speed_m_s,
             sw.wave_frequency_hz,
+            p.swing_slip,
+            p.swing_ramp_s,
             p.body_depth_m * 1e3,
             bed.length_m * 1e3,
             bed.width_m * 1e3,
@@ -550,6 +555,11 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
             &[row("left (−y)", &sw.left), row("right (+y)", &sw.right)],
         ));
         let anti = (sw.phase_difference_deg.abs() - 180.0).abs() < 45.0;
+        // Periodic: on both flanks the best-fitting frequency within 20 % of v/λ and the v/λ
+        // sinusoid explaining more than half of the binned variance.
+        let periodic = [&sw.left, &sw.right].iter().all(|f| {
+            (f.dominant_frequency_hz / sw.wave_frequency_hz - 1.0).abs() < 0.2 && f.r_squared > 0.5
+        });
         let _ = writeln!(
             md,
             "\nPhase right − left at v/λ: {:.1}° ({}). Verdict: {}.\n",
@@ -559,16 +569,16 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
             } else {
                 "not anti-phase"
             },
-            if anti && (sw.left.dominant_frequency_hz / sw.wave_frequency_hz - 1.0).abs() < 0.2 {
+            if anti && periodic {
                 "periodic at v/λ and in anti-phase, as Figure 8 shows"
             } else {
-                "not the periodic anti-phase of Figure 8 at this scale"
+                "not a measurable periodic anti-phase (Figure 8) at this scale"
             }
         );
-        let left: Vec<(f64, f64)> = sw.samples.iter().map(|s| (s.0, s.1)).collect();
-        let right: Vec<(f64, f64)> = sw.samples.iter().map(|s| (s.0, s.2)).collect();
+        let left: Vec<(f64, f64)> = sw.binned.iter().map(|s| (s.0, s.1)).collect();
+        let right: Vec<(f64, f64)> = sw.binned.iter().map(|s| (s.0, s.2)).collect();
         let plot = LinePlot::new(
-            "Sandfish body: lateral flank pressure",
+            "Sandfish body: lateral pressure on the front flanks (1/16-period means)",
             "time (s)",
             "pressure (Pa)",
         )

@@ -987,6 +987,7 @@ fn motions(path: &str, m: &Option<MotionEntry>, mesh: bool) -> Result<(WallMotio
                 wavelength_m: *wavelength_m,
                 wave_speed_m_s: *wave_speed_m_s,
                 advance_speed_m_s: *advance_speed_m_s,
+                ramp_s: 0.0,
             });
             motion.validate().map_err(|e| at(path, e))?;
             (rest, motion)
