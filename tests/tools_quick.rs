@@ -122,7 +122,7 @@ fn drag_reduction_snapshot() {
 }
 
 #[test]
-#[ignore = "the quick swing stops on the 30 % overlap guard (docs/tools-in-soil.md §7)"]
+#[ignore = "quick swing: completes for seed 1 only, R² 0.13/0.43 < 0.5 (docs/tools-in-soil.md §7.3)"]
 fn swing_flank_pressures_are_periodic_at_the_wave_frequency_in_anti_phase() {
     let (sw, _) = match study().swing.as_ref().expect("swing requested") {
         Ok(run) => run,
