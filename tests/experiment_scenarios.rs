@@ -574,12 +574,7 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
             "-0.48",
             &["swing.wave_speed_m_s", "-0.48"],
         ),
-        (
-            "swing",
-            "slip",
-            "1.5",
-            &["swing.slip", "1.5", "[0, 1]"],
-        ),
+        ("swing", "slip", "1.5", &["swing.slip", "1.5", "[0, 1]"]),
         (
             "swing",
             "ramp_s",

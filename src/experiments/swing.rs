@@ -167,7 +167,8 @@ pub fn run_swing(
         start_offset_m: Vector3::new(
             // Centred in the bin half-way through the run: the head starts u T/2 behind the
             // centred position.
-            0.5 * (bed.length_m + params.body_length_m - wave.advance_speed_m_s * preset.swing_duration_s),
+            0.5 * (bed.length_m + params.body_length_m
+                - wave.advance_speed_m_s * preset.swing_duration_s),
             0.5 * bed.width_m,
             bed.surface_z_m - preset.body_depth_m,
         ),
@@ -228,7 +229,11 @@ pub fn run_swing(
     let (_, yrb) = bin_means(&t, &yr, preset.swing_analysis_start_s, width);
     let left_fit = analyse_flank(&tb, &ylb, &cl, f0);
     let right_fit = analyse_flank(&tb, &yrb, &cr, f0);
-    let binned = tb.iter().zip(ylb.iter().zip(&yrb)).map(|(&t, (&l, &r))| (t, l, r)).collect();
+    let binned = tb
+        .iter()
+        .zip(ylb.iter().zip(&yrb))
+        .map(|(&t, (&l, &r))| (t, l, r))
+        .collect();
     let mut dphi = (right_fit.phase_rad - left_fit.phase_rad).to_degrees();
     while dphi > 180.0 {
         dphi -= 360.0;

@@ -301,6 +301,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn ramped_wave_starts_at_rest_and_joins_the_full_wave() {
+        let full = TravellingWave {
+            amplitude_m: 0.012,
+            wavelength_m: 0.048,
+            wave_speed_m_s: 0.48,
+            advance_speed_m_s: 0.24,
+            ramp_s: 0.0,
+        };
+        let ramped = Motion::TravellingWave(TravellingWave {
+            ramp_s: 0.05,
+            ..full
+        });
+        let full = Motion::TravellingWave(full);
+        let x0 = Vector3::new(-0.031, 0.004, -0.002);
+        // At t = 0 the section is at rest laterally (r = r' = 0) and only advances at u.
+        assert_eq!(ramped.position(&x0, 0.0), x0);
+        assert_eq!(ramped.velocity(&x0, 0.0), Vector3::new(0.24, 0.0, 0.0));
+        // From T_r on, r = 1 and r' = 0: exactly the unramped wave.
+        for &t in &[0.05, 0.0731, 0.2] {
+            assert_eq!(ramped.position(&x0, t), full.position(&x0, t));
+            assert_eq!(ramped.velocity(&x0, t), full.velocity(&x0, t));
+        }
+    }
+
+    #[test]
     fn analytic_velocities_match_central_differences() {
         let wave = Motion::TravellingWave(TravellingWave {
             amplitude_m: 0.03,
