@@ -90,8 +90,8 @@ impl CoarseGrainRecord {
             .map(|q| {
                 vec![
                     q.name.clone(),
-                    format!("{}", q.before),
-                    format!("{}", q.after),
+                    format!("{}", twelve_significant_digits(q.before)),
+                    format!("{}", twelve_significant_digits(q.after)),
                     format!("k^{}", q.exponent),
                     q.reason.to_string(),
                 ]
@@ -234,8 +234,25 @@ pub fn coarse_grain(
     Ok((out, rec))
 }
 
+/// `x` rounded to 12 significant digits, so a table shows 0.009 for 3 × 0.003 m rather than
+/// the binary product's 0.009000000000000001 (the values themselves are not rounded).
+fn twelve_significant_digits(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(11 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn table_values_show_twelve_significant_digits() {
+        assert_eq!(twelve_significant_digits(3.0 * 0.003), 0.009);
+        assert_eq!(twelve_significant_digits(2e7), 2e7);
+        assert_eq!(twelve_significant_digits(0.0), 0.0);
+    }
     use super::*;
     use std::f64::consts::PI;
 
