@@ -241,6 +241,9 @@ fn twelve_significant_digits(x: f64) -> f64 {
         return x;
     }
     let scale = 10f64.powi(11 - x.abs().log10().floor() as i32);
+    if !scale.is_finite() || scale == 0.0 {
+        return x; // |x| beyond ~1e±290: leave it as it is
+    }
     (x * scale).round() / scale
 }
 
@@ -252,6 +255,7 @@ mod tests {
         assert_eq!(twelve_significant_digits(3.0 * 0.003), 0.009);
         assert_eq!(twelve_significant_digits(2e7), 2e7);
         assert_eq!(twelve_significant_digits(0.0), 0.0);
+        assert_eq!(twelve_significant_digits(1e-300), 1e-300);
     }
     use super::*;
     use std::f64::consts::PI;

@@ -42,3 +42,31 @@ fn table5_run1_is_read_in_si() {
     si[2] *= 1e6;
     assert_eq!(ReposeFactors::from_si_columns(si), ReposeFactors::table9());
 }
+
+#[test]
+fn a_results_folder_refuses_runs_from_other_inputs() {
+    use sandfish::experiments::repose::ReposePreset;
+    use sandfish::experiments::repose_design::{RunnerOptions, run_design};
+    let dir = std::env::temp_dir().join(format!("sandfish_inputs_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let options = RunnerOptions {
+        out_dir: Some(dir.clone()),
+        jobs: 1,
+        progress: false,
+    };
+    // No tasks: only the folder's inputs record is written and compared (no simulation).
+    let quick = ReposePreset::quick();
+    run_design(&[], &quick, &options).unwrap();
+    assert!(dir.join("runs/inputs.txt").exists());
+    run_design(&[], &quick, &options).expect("same inputs resume");
+    let coarser = ReposePreset {
+        coarse_grain_k: 3.0,
+        ..quick
+    };
+    let err = run_design(&[], &coarser, &options).unwrap_err().to_string();
+    assert!(
+        err.contains("calibrate.out") && err.contains("inputs.txt"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -178,6 +178,50 @@ pub fn run_one(run: &DesignRun, preset: &ReposePreset, seed: u64) -> Result<RunR
     })
 }
 
+/// The inputs the records of `runs/` were computed from: the preset and every design run's
+/// factors (Debug text, exact to the last bit of each f64).
+fn run_inputs_text(tasks: &[(DesignRun, u64)], preset: &ReposePreset) -> String {
+    let mut text = format!("{preset:#?}\n");
+    let mut seen = std::collections::BTreeSet::new();
+    for (run, _) in tasks {
+        if seen.insert(run.id.clone()) {
+            text.push_str(&format!("{} {:?}\n", run.id, run.factors));
+        }
+    }
+    text
+}
+
+/// Resumption guard: `runs/inputs.txt` records the inputs of the folder's runs. A folder
+/// without it gets it; a folder whose runs came from other inputs (another preset file with
+/// the same name, another `--surface-energy-factor`) is refused instead of mixed.
+fn check_run_inputs(runs: &Path, tasks: &[(DesignRun, u64)], preset: &ReposePreset) -> Result<()> {
+    let path = runs.join("inputs.txt");
+    let text = run_inputs_text(tasks, preset);
+    match std::fs::read_to_string(&path) {
+        Ok(existing) => {
+            // Design runs of a verification pass are a subset; compare line by line.
+            let known: std::collections::BTreeSet<&str> = existing.lines().collect();
+            let all_known = text
+                .lines()
+                .all(|l| known.contains(l) || l.starts_with("verify "));
+            if all_known {
+                Ok(())
+            } else {
+                Err(SandfishError::invalid(
+                    "calibrate.out",
+                    path.display(),
+                    "a folder whose runs/inputs.txt matches this preset and these factors \
+                     (use a new --out folder for other inputs)",
+                ))
+            }
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            write_atomically(&path, text.as_bytes())
+        }
+        Err(e) => Err(SandfishError::io(&path, e)),
+    }
+}
+
 fn record_path(dir: &Path, id: &str, seed: u64) -> PathBuf {
     dir.join("runs").join(format!("{id}_seed{seed}.csv"))
 }
@@ -234,6 +278,7 @@ pub fn run_design(
     if let Some(dir) = &options.out_dir {
         let runs = dir.join("runs");
         std::fs::create_dir_all(&runs).map_err(|e| SandfishError::io(&runs, e))?;
+        check_run_inputs(&runs, tasks, preset)?;
     }
     let results: Mutex<Vec<Option<Result<RunRecord>>>> = Mutex::new(vec![None; tasks.len()]);
     let mut pending = Vec::new();

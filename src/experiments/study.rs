@@ -82,11 +82,26 @@ fn summarise(
     let dr: Vec<f64> = ratio.iter().map(|q| 100.0 * (1.0 - q)).collect();
     Ok(ToolSummary {
         label: label.to_string(),
-        resistance: t_interval(&r, 0.95)?,
-        normalised: t_interval(&ratio, 0.95)?,
-        drag_reduction_percent: t_interval(&dr, 0.95)?,
+        resistance: interval_over_seeds(&r)?,
+        normalised: interval_over_seeds(&ratio)?,
+        drag_reduction_percent: interval_over_seeds(&dr)?,
         runs,
         failed,
+    })
+}
+
+/// The 95 % t-interval over the seeds that completed; with fewer than two (runs stopped by the
+/// overlap guard) the mean of what there is and NaN for the spread, so that one tool's failed
+/// seeds do not end the study (the report shows NaN and lists the failures).
+fn interval_over_seeds(values: &[f64]) -> Result<MeanInterval> {
+    if values.len() >= 2 {
+        return t_interval(values, 0.95);
+    }
+    Ok(MeanInterval {
+        mean: values.first().copied().unwrap_or(f64::NAN),
+        half_width: f64::NAN,
+        sd: f64::NAN,
+        n: values.len(),
     })
 }
 
