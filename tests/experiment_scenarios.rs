@@ -85,7 +85,9 @@ fn every_file_in_the_experiments_folder_is_embedded() {
 }
 
 // The numbers below are copied from the Rust constructors the files replaced (commit f9fcfff,
-// src/experiments/repose.rs and presets.rs): the conversion must not change any value.
+// src/experiments/repose.rs and presets.rs): the conversion changed no value. Changes made
+// since, on purpose, are marked where they are (quick repose k 3 → 2.5; the quick tools retune
+// and the swing fields).
 
 /// ReposePreset::apparatus(name, k, time_step) of f9fcfff, with `sectors`.
 fn repose_expected(name: &str, k: f64, time_step: TimeStepRule, sectors: usize) -> ReposePreset {

@@ -75,7 +75,7 @@ fn run_and_check(ids: &[&str]) -> String {
     let mut design = paper_design().unwrap();
     design.push(table9_run());
     let preset = ReposePreset::quick();
-    // Pooled over 5 piles and 8 columns × 3 seeds: angle sd ≈ 1.3°, top sd ≈ 0.7 mm.
+    // Pooled over 5 piles and 8 columns × 3 seeds: angle sd ≈ 1.43°, top sd ≈ 0.7 mm.
     let (angle_tol, top_tol) = (3.0 * pooled_sd(true), 3.0 * pooled_sd(false));
     let mut text = String::new();
     for id in ids {

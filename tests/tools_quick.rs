@@ -7,9 +7,12 @@
 //!   input, same bits), so any change of the trajectories shows, and the reviewer decides
 //!   whether it is a bug or a new draw of the packing noise;
 //! * an explicit band |value − pinned| ≤ 3 σ_mean around the measured three-seed mean, with
-//!   σ_mean = s_seed/√3 from the measured seed-to-seed sd s_seed (a change of the code that only
-//!   redraws the grain-scale noise stays inside it with 99.7 % probability; a physical change of
-//!   more than three standard errors fails).
+//!   σ_mean = s_seed/√3 from the measured seed-to-seed sd s_seed. A code change that only
+//!   redraws the grain-scale noise gives a new three-seed mean whose difference from the pinned
+//!   one has sd s_seed·√(2/3), so the band is ≈ 2.1 of those (≈ 96 % of redraws pass, fewer with
+//!   s_seed estimated from two degrees of freedom); a physical change of more than ≈ 3 standard
+//!   errors fails. For the drag reductions the band (e.g. b: 1.86 ± 10.4 points) contains both 0
+//!   and the paper's 6.65–10.73 %, so there only the snapshot detects a change.
 
 use sandfish::experiments::presets::ToolPreset;
 use sandfish::experiments::study::{StudyOptions, ToolStudy, run_study};

@@ -69,8 +69,8 @@ impl ToolPreset {
     }
 
     /// Table 9 stiffness (G = 20 MPa), k = 3, tools at 0.3 × paper size, 0.1 s runs at
-    /// 0.3 m/s (window 0.03–0.1 s), three seeds: ≈ 2.4 h on two cores (estimate from the
-    /// measured cost per grain-step, docs/tools-in-soil.md). The parse of
+    /// 0.3 m/s (window 0.03–0.1 s), three seeds: ≈ 10–15 min per tool set on one core (estimate
+    /// after the triangle-grid fix, docs/tools-in-soil.md §10; not run). The parse of
     /// `validation/scenarios/experiments/tools_reference.toml`.
     pub fn reference() -> Self {
         embedded_tools(TOOLS_REFERENCE_TOML)

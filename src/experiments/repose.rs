@@ -300,13 +300,13 @@ impl ReposePreset {
         embedded_repose(REPOSE_QUICK_TOML).preset
     }
 
-    /// `reference`: k = 1.5 (1.5/3/4.5 mm, ≈ 4 000 spheres), step at 0.5 of the stability bound.
+    /// `reference`: k = 1.5 (1.5/3/4.5 mm, 3 148 spheres), step at 0.5 of the stability bound.
     /// The parse of `validation/scenarios/experiments/repose_reference.toml`.
     pub fn reference() -> Self {
         embedded_repose(REPOSE_REFERENCE_TOML).preset
     }
 
-    /// `paper`: the paper's 1/2/3 mm spheres (≈ 13 000) and its step, 10 % of Rayleigh. The
+    /// `paper`: the paper's 1/2/3 mm spheres (10 625) and its step, 10 % of Rayleigh. The
     /// parse of `validation/scenarios/experiments/repose_paper.toml`.
     pub fn paper() -> Self {
         embedded_repose(REPOSE_PAPER_TOML).preset
