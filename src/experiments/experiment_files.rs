@@ -323,24 +323,10 @@ fn validate_factors(f: &ReposeFactorsSection) -> Result<ReposeFactors> {
         surface_energy_j_m2: f.surface_energy_j_m2,
     };
     // The material model's own checks, so `check` refuses what `run_repose` would.
-    factors.soil().map_err(|e| prefixed("factors", e))?;
+    factors
+        .soil()
+        .map_err(|e| crate::scenario::at("factors", e))?;
     Ok(factors)
-}
-
-/// Prefixes the field of an `InvalidParameter` error with `path.`.
-fn prefixed(path: &str, e: SandfishError) -> SandfishError {
-    match e {
-        SandfishError::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => SandfishError::InvalidParameter {
-            field: format!("{path}.{field}"),
-            value,
-            allowed,
-        },
-        other => other,
-    }
 }
 
 fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
@@ -653,7 +639,8 @@ fn validate_bin(path: &str, b: &SoilBinSection, seed: u64) -> Result<SoilBinSpec
         max_settle_s: b.max_settle_s,
     };
     // The material and coarse-graining checks of the run itself.
-    spec.soil_model().map_err(|e| prefixed(path, e))?;
+    spec.soil_model()
+        .map_err(|e| crate::scenario::at(path, e))?;
     Ok(spec)
 }
 

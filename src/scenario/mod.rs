@@ -75,7 +75,7 @@ fn finite3(field: &str, a: Vec3) -> Result<()> {
 }
 
 /// Prefixes the field of an `InvalidParameter` error with `path.` (other errors unchanged).
-fn at(path: &str, e: SandfishError) -> SandfishError {
+pub(crate) fn at(path: &str, e: SandfishError) -> SandfishError {
     match e {
         SandfishError::InvalidParameter {
             field,
