@@ -4,6 +4,9 @@
 //! every value, bad values are errors naming the TOML path and the value, and mutated files
 //! never panic.
 
+#[path = "support/mutation.rs"]
+mod mutation;
+
 use proptest::prelude::*;
 use sandfish::contact::rolling::RollingResistance;
 use sandfish::experiments::experiment_files::{
@@ -723,26 +726,7 @@ const NASTY: &[&str] = &[
 
 /// Mutates one line of `text`: delete it, overwrite its value, add an unknown key or duplicate it.
 fn mutate(text: &str, line: usize, op: usize, pick: usize) -> String {
-    let lines: Vec<&str> = text.lines().collect();
-    let k = line % lines.len();
-    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
-    match op % 4 {
-        0 => {
-            out.remove(k);
-        }
-        1 => {
-            if let Some(eq) = out[k].find('=') {
-                let key = out[k][..eq].to_string();
-                out[k] = format!("{key}= {}", NASTY[pick % NASTY.len()]);
-            }
-        }
-        2 => out.insert(k + 1, "unexpected_key = 1".to_string()),
-        _ => {
-            let dup = out[k].clone();
-            out.insert(k + 1, dup);
-        }
-    }
-    out.join("\n")
+    mutation::mutate_line(text, NASTY, line, op, pick)
 }
 
 /// Every parser on `text`: an `Err` with a message or a valid preset, never a panic.

@@ -3,6 +3,9 @@
 //! runtime guards stop a run with a diagnostic (docs/scenario-format.md,
 //! docs/running-long-simulations.md).
 
+#[path = "support/mutation.rs"]
+mod mutation;
+
 use proptest::prelude::*;
 use sandfish::scenario::Scenario;
 use sandfish::scenario::runner::{RunOptions, run_scenario};
@@ -508,26 +511,7 @@ const NASTY: &[&str] = &[
 
 /// Mutates one line of BASE: delete it, overwrite its value, add an unknown key or duplicate it.
 fn mutate(line: usize, op: usize, pick: usize) -> String {
-    let lines: Vec<&str> = BASE.lines().collect();
-    let k = line % lines.len();
-    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
-    match op % 4 {
-        0 => {
-            out.remove(k);
-        }
-        1 => {
-            if let Some(eq) = out[k].find('=') {
-                let key = out[k][..eq].to_string();
-                out[k] = format!("{key}= {}", NASTY[pick % NASTY.len()]);
-            }
-        }
-        2 => out.insert(k + 1, "unexpected_key = 1".to_string()),
-        _ => {
-            let dup = out[k].clone();
-            out.insert(k + 1, dup);
-        }
-    }
-    out.join("\n")
+    mutation::mutate_line(BASE, NASTY, line, op, pick)
 }
 
 fn never_panics(text: &str) {
