@@ -3,8 +3,10 @@
 //! modulus, stored in Pa in `paper_data/`, as MPa: the PB runs were simulated at G × 10⁶, a time
 //! step 1000× shorter, and never finished; this test fails on that.)
 
-use sandfish::experiments::repose::ReposeFactors;
-use sandfish::experiments::repose_design::{paper_design, table9_run};
+use sandfish::experiments::repose::{ReposeFactors, ReposePreset};
+use sandfish::experiments::repose_design::{
+    CalibrateConfig, RunnerOptions, SeedSubset, calibrate, design_tasks, paper_design, table9_run,
+};
 use sandfish::paper::calibration_tables::table4_factor_levels;
 
 #[test]
@@ -69,4 +71,96 @@ fn a_results_folder_refuses_runs_from_other_inputs() {
         "{err}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn config(seeds: u64, seed_subset: SeedSubset, only_runs: Option<&[&str]>) -> CalibrateConfig {
+    CalibrateConfig {
+        preset: ReposePreset::quick(),
+        seeds,
+        seed_subset,
+        only_runs: only_runs.map(|ids| ids.iter().map(|s| s.to_string()).collect()),
+        runner: RunnerOptions {
+            out_dir: None,
+            jobs: 1,
+            progress: false,
+        },
+        verify: false,
+        surface_energy_factor: 1.0,
+    }
+}
+
+fn task_ids(config: &CalibrateConfig) -> Vec<String> {
+    let (_, tasks) = design_tasks(config).unwrap();
+    tasks
+        .iter()
+        .map(|(run, seed)| format!("{}#{seed}", run.id))
+        .collect()
+}
+
+#[test]
+fn table8_centre_points_are_five_identical_inputs() {
+    // Why `--seed-subset bbd02` stands for the five centre points: Table 8 repeats the same set
+    // (D 0.105, E 0.45, F 0.55, G 0.3) as runs 2, 12, 16, 20, 29; only the packing differs.
+    let design = paper_design().unwrap();
+    let centre: Vec<_> = design
+        .iter()
+        .filter(|r| r.table == "8" && r.factors == design_run("bbd02").factors)
+        .map(|r| r.id.as_str())
+        .collect();
+    assert_eq!(centre, ["bbd02", "bbd12", "bbd16", "bbd20", "bbd29"]);
+}
+
+fn design_run(id: &str) -> sandfish::experiments::repose_design::DesignRun {
+    paper_design()
+        .unwrap()
+        .into_iter()
+        .find(|r| r.id == id)
+        .unwrap()
+}
+
+#[test]
+fn run_selection_and_seed_subsets_give_the_stated_tasks() {
+    // Default: Table 9 at every seed first, then seed 1 of the 46 runs, then the PB seeds.
+    let all = task_ids(&config(3, SeedSubset::PlackettBurmanAndTable9, None));
+    assert_eq!(all.len(), 3 + 46 + 2 * 12);
+    assert_eq!(&all[..4], ["table9#1", "table9#2", "table9#3", "pb01#1"]);
+    // The paper-scale centre-point set: Table 9 once, the centre point at five seeds.
+    let centre = task_ids(&config(
+        5,
+        SeedSubset::Listed(vec!["bbd02".into()]),
+        Some(&["table9", "bbd02"]),
+    ));
+    assert_eq!(
+        centre,
+        [
+            "table9#1", "bbd02#1", "bbd02#2", "bbd02#3", "bbd02#4", "bbd02#5"
+        ]
+    );
+}
+
+#[test]
+fn unknown_run_ids_and_bad_factors_are_refused_before_any_simulation() {
+    for (cfg, field, value) in [
+        (
+            config(1, SeedSubset::All, Some(&["bbd30"])),
+            "calibrate.runs",
+            "bbd30",
+        ),
+        (
+            config(2, SeedSubset::Listed(vec!["pb13".into()]), None),
+            "calibrate.seed_subset",
+            "pb13",
+        ),
+        (config(0, SeedSubset::All, None), "calibrate.seeds", "0"),
+    ] {
+        let message = design_tasks(&cfg).unwrap_err().to_string();
+        assert!(
+            message.contains(field) && message.contains(value),
+            "{message}"
+        );
+    }
+    let mut cfg = config(1, SeedSubset::All, None);
+    cfg.surface_energy_factor = -1.0;
+    let message = calibrate(&cfg).unwrap_err().to_string();
+    assert!(message.contains("surface_energy_factor"), "{message}");
 }

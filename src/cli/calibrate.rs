@@ -29,9 +29,14 @@ pub struct CalibrateArgs {
     /// Packing seeds 1..=N.
     #[arg(long, default_value_t = 3)]
     seeds: u64,
-    /// Runs that get seeds 2..N: all, pb (12 PB runs + Table 9) or table9.
+    /// Runs that get seeds 2..N: all, pb (12 PB runs + Table 9), table9, or a comma list of
+    /// run ids (e.g. bbd02: replicates of Table 8's centre point).
     #[arg(long, default_value = "pb")]
     seed_subset: String,
+    /// Only these runs: a comma list of ids (pb01..pb12, sa1..sa5, bbd01..bbd29, table9);
+    /// default all. The paper's analysis needs every run.
+    #[arg(long, value_delimiter = ',')]
+    runs: Option<Vec<String>>,
     /// Output folder (runs/ holds one CSV per finished run; rerunning resumes).
     #[arg(long, default_value = "calibrate-out")]
     out: PathBuf,
@@ -59,13 +64,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         "all" => SeedSubset::All,
         "pb" => SeedSubset::PlackettBurmanAndTable9,
         "table9" => SeedSubset::Table9,
-        other => {
-            return Err(SandfishError::invalid(
-                "calibrate.seed_subset",
-                other,
-                "all, pb or table9",
-            ));
-        }
+        list => SeedSubset::Listed(list.split(',').map(|id| id.trim().to_string()).collect()),
     };
     let (preset, source) = match &args.scenario {
         Some(path) => (
@@ -82,6 +81,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         preset: preset.clone(),
         seeds: args.seeds,
         seed_subset,
+        only_runs: args.runs.clone(),
         runner: RunnerOptions {
             out_dir: Some(args.out.clone()),
             jobs: args.jobs,
@@ -91,12 +91,15 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         surface_energy_factor: args.surface_energy_factor,
     })?;
     let md = format!(
-        "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {} --jobs {} \
+        "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{} --jobs {} \
          --surface-energy-factor {}\n\n\
          Wall time of this invocation: {:.0} s (runs found in {}/runs were not recomputed).\n\n{}",
         preset.name,
         args.seeds,
         args.seed_subset,
+        args.runs
+            .as_ref()
+            .map_or(String::new(), |ids| format!(" --runs {}", ids.join(","))),
         args.jobs,
         args.surface_energy_factor,
         started.elapsed().as_secs_f64(),

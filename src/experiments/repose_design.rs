@@ -617,7 +617,7 @@ pub fn parity_plot(summaries: &[RunSummary], scale: &str) -> LinePlot {
 }
 
 /// Which design runs get the extra packing seeds 2..n.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum SeedSubset {
     /// Every run.
     All,
@@ -625,6 +625,41 @@ pub enum SeedSubset {
     PlackettBurmanAndTable9,
     /// The Table 9 set only.
     Table9,
+    /// The runs with these ids (`pb01`, `sa3`, `bbd02`, `table9`, ...), e.g. one of Table 8's
+    /// five identical centre points, whose replicates differ only by the packing.
+    Listed(Vec<String>),
+}
+
+impl SeedSubset {
+    fn includes(&self, run: &DesignRun) -> bool {
+        match self {
+            SeedSubset::All => true,
+            SeedSubset::PlackettBurmanAndTable9 => run.table == "5" || run.table == "9",
+            SeedSubset::Table9 => run.table == "9",
+            SeedSubset::Listed(ids) => ids.contains(&run.id),
+        }
+    }
+}
+
+/// The design's run ids in task order (Tables 5, 7, 8, then `table9`): what `--runs` and a
+/// listed seed subset accept.
+pub fn design_run_ids() -> Result<Vec<String>> {
+    let mut ids: Vec<String> = paper_design()?.into_iter().map(|r| r.id).collect();
+    ids.push(table9_run().id);
+    Ok(ids)
+}
+
+/// Checks that every id names a design run; the error names the first one that does not.
+pub fn check_run_ids(field: &str, ids: &[String]) -> Result<()> {
+    let known = design_run_ids()?;
+    match ids.iter().find(|id| !known.contains(id)) {
+        Some(bad) => Err(SandfishError::invalid(
+            field,
+            bad,
+            "run ids of Tables 5, 7, 8 (pb01..pb12, sa1..sa5, bbd01..bbd29) or table9",
+        )),
+        None => Ok(()),
+    }
 }
 
 /// What `sandfish calibrate --design paper` does.
@@ -635,6 +670,9 @@ pub struct CalibrateConfig {
     pub seeds: u64,
     /// Runs that get seeds 2..=seeds (all runs get seed 1).
     pub seed_subset: SeedSubset,
+    /// Only these design runs (ids as in the table; None: all 46 and the Table 9 set). The
+    /// agreement is then over the runs made; the paper's analysis needs all of them.
+    pub only_runs: Option<Vec<String>>,
     pub runner: RunnerOptions,
     /// Also run the verification at the inverse-calibration solution (seed 1..=seeds).
     pub verify: bool,
@@ -660,8 +698,11 @@ pub struct CalibrateOutcome {
     pub records: Vec<RunRecord>,
 }
 
-/// Runs the 46 runs (+ Table 9, + verification) and analyses them.
-pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
+/// The design runs `config` selects (K already × `surface_energy_factor`) and the (run, seed)
+/// tasks in execution order: the Table 9 set at every seed first (the headline number), then
+/// seed 1 of every other run, then the other seeds of the subset, so that an interrupted table
+/// keeps the most useful part.
+pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<(DesignRun, u64)>)> {
     if config.seeds == 0 {
         return Err(SandfishError::invalid("calibrate.seeds", 0, ">= 1"));
     }
@@ -673,32 +714,47 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
             "finite and >= 0",
         ));
     }
+    if let Some(ids) = &config.only_runs {
+        check_run_ids("calibrate.runs", ids)?;
+    }
+    if let SeedSubset::Listed(ids) = &config.seed_subset {
+        check_run_ids("calibrate.seed_subset", ids)?;
+    }
     let mut design = paper_design()?;
     design.push(table9_run());
+    if let Some(ids) = &config.only_runs {
+        design.retain(|run| ids.contains(&run.id));
+    }
     for run in &mut design {
         run.factors.surface_energy_j_m2 *= k_factor;
     }
-    // Task order: the Table 9 set at every seed first (the headline number), then seed 1 of
-    // every design run, then the other seeds of the subset; an interrupted run keeps the most
-    // useful part.
-    let extra_ok = |run: &DesignRun| match config.seed_subset {
-        SeedSubset::All => true,
-        SeedSubset::PlackettBurmanAndTable9 => run.table == "5" || run.table == "9",
-        SeedSubset::Table9 => run.table == "9",
-    };
-    let t9 = design.len() - 1;
-    let mut tasks: Vec<(DesignRun, u64)> = (1..=config.seeds)
-        .map(|seed| (design[t9].clone(), seed))
-        .collect();
-    tasks.extend(design[..t9].iter().map(|run| (run.clone(), 1)));
+    let (table9, others): (Vec<DesignRun>, Vec<DesignRun>) =
+        design.iter().cloned().partition(|run| run.table == "9");
+    let mut tasks: Vec<(DesignRun, u64)> = Vec::new();
+    for run in &table9 {
+        let seeds = if config.seed_subset.includes(run) {
+            config.seeds
+        } else {
+            1
+        };
+        tasks.extend((1..=seeds).map(|seed| (run.clone(), seed)));
+    }
+    tasks.extend(others.iter().map(|run| (run.clone(), 1)));
     for seed in 2..=config.seeds {
         tasks.extend(
-            design[..t9]
+            others
                 .iter()
-                .filter(|run| extra_ok(run))
+                .filter(|run| config.seed_subset.includes(run))
                 .map(|run| (run.clone(), seed)),
         );
     }
+    Ok((design, tasks))
+}
+
+/// Runs the 46 runs (+ Table 9, + verification) and analyses them.
+pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
+    let (design, tasks) = design_tasks(config)?;
+    let k_factor = config.surface_energy_factor;
     let mut records = run_design(&tasks, &config.preset, &config.runner)?;
     let summaries = summarize(&design, &records);
     let compared: Vec<RunSummary> = summaries

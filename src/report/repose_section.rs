@@ -22,6 +22,7 @@ pub fn section() -> Result<Section> {
         preset: preset.clone(),
         seeds: REPORT_SEEDS,
         seed_subset: SeedSubset::Table9,
+        only_runs: None,
         runner: RunnerOptions {
             out_dir: None,
             jobs: 2,
