@@ -202,13 +202,15 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
         ToolPreset {
             name: "reference".into(),
             tool_scale: 0.3,
-            bin: bin(0.1, 0.07, 0.055, 3.0, 20e6),
+            // Bin 230 × 105 mm, 0.15 s runs, 50 % overlap guard: retuned in session 3 after
+            // the 100 mm bin's runs stopped on the guard (docs/tools-in-soil.md §3).
+            bin: bin(0.23, 0.105, 0.055, 3.0, 20e6),
             tool_depth_m: 0.026,
             start_clearance_m: 0.008,
-            max_overlap_fraction: 0.2,
+            max_overlap_fraction: 0.5,
             speed_m_s: 0.3,
-            duration_s: 0.1,
-            window_s: (0.03, 0.1),
+            duration_s: 0.15,
+            window_s: (0.075, 0.15),
             blocks: 10,
             seeds: vec![1, 2, 3],
             sweep_angles_deg: sweep(),
@@ -544,7 +546,7 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
             "0.5",
             &["wedges.tool_depth_m", "0.5", "soil_bin.bed_height_m"],
         ),
-        ("wedges", "blocks", "1", &["wedges.blocks", "1", "2 to"]),
+        ("wedges", "blocks", "2", &["wedges.blocks", "2", "3 to"]),
         (
             "wedges",
             "sweep_angles_deg",

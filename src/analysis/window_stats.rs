@@ -42,6 +42,66 @@ pub fn block_average(samples: &[f64], blocks: usize) -> Result<BlockMean> {
     })
 }
 
+/// Drift of a series across its window: a least-squares line through the B block means
+/// (block centres equally spaced), its change from the first block centre to the last, and
+/// the t statistic of the slope (residual sd with B − 2 degrees of freedom). A steady series
+/// has |t| below t_{0.975, B−2}; a ramp has t far above it. Textbook regression slope test
+/// (e.g. Montgomery & Runger, Applied Statistics, §11.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowDrift {
+    /// Fitted change across the window, slope × (B − 1) block lengths (units of the samples).
+    pub change: f64,
+    /// `change` / mean of the block means.
+    pub relative_change: f64,
+    /// Slope / its standard error (infinite for a noise-free ramp, NaN for a constant series).
+    pub t_statistic: f64,
+    /// |t| < t_{0.975, B−2}: no drift detectable at the 5 % level.
+    pub steady: bool,
+}
+
+/// [`WindowDrift`] of `samples` cut into `blocks` blocks (at least 3; a remainder is dropped as
+/// in [`block_average`]).
+pub fn window_drift(samples: &[f64], blocks: usize) -> Result<WindowDrift> {
+    if blocks < 3 || samples.len() < blocks {
+        return Err(SandfishError::invalid(
+            "window_drift.blocks",
+            format!("{blocks} blocks of {} samples", samples.len()),
+            "at least 3 blocks and one sample per block",
+        ));
+    }
+    let len = samples.len() / blocks;
+    let means: Vec<f64> = samples
+        .chunks_exact(len)
+        .take(blocks)
+        .map(|c| c.iter().sum::<f64>() / len as f64)
+        .collect();
+    let b = blocks as f64;
+    let x_mean = 0.5 * (b - 1.0);
+    let y_mean = means.iter().sum::<f64>() / b;
+    let sxx: f64 = (0..blocks).map(|i| (i as f64 - x_mean).powi(2)).sum();
+    let sxy: f64 = means
+        .iter()
+        .enumerate()
+        .map(|(i, y)| (i as f64 - x_mean) * (y - y_mean))
+        .sum();
+    let slope = sxy / sxx;
+    let residual_ss: f64 = means
+        .iter()
+        .enumerate()
+        .map(|(i, y)| (y - y_mean - slope * (i as f64 - x_mean)).powi(2))
+        .sum();
+    let slope_se = (residual_ss / (b - 2.0) / sxx).sqrt();
+    let t_statistic = slope / slope_se;
+    let critical = t_quantile(0.95, b - 2.0)?;
+    let change = slope * (b - 1.0);
+    Ok(WindowDrift {
+        change,
+        relative_change: change / y_mean,
+        t_statistic,
+        steady: t_statistic.abs() < critical,
+    })
+}
+
 /// Sample mean and sample standard deviation (n − 1 in the denominator; 0 for one value).
 pub fn mean_and_sd(values: &[f64]) -> (f64, f64) {
     let n = values.len() as f64;
@@ -193,6 +253,29 @@ pub fn blocked_factorial(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn window_drift_recovers_a_ramp_and_passes_a_symmetric_series() {
+        // Block means 0, 1, 3 (one sample per block): least squares slope 1.5 per block, change
+        // 3 from the first block to the last, mean 4/3 (hand computation).
+        let d = window_drift(&[0.0, 1.0, 3.0], 3).unwrap();
+        assert!((d.change - 3.0).abs() < 1e-12, "{d:?}");
+        assert!((d.relative_change - 3.0 / (4.0 / 3.0)).abs() < 1e-12);
+        // A ramp 1..=10 with ±0.1 alternating noise: change ≈ 9, t ≫ t_{0.975,8} = 2.31.
+        let ramp: Vec<f64> = (0..10)
+            .map(|i| 1.0 + i as f64 + if i % 2 == 0 { 0.1 } else { -0.1 })
+            .collect();
+        let d = window_drift(&ramp, 10).unwrap();
+        assert!(
+            (d.change - 9.0).abs() < 0.2 && d.t_statistic > 20.0 && !d.steady,
+            "{d:?}"
+        );
+        // Palindromic block means have slope exactly 0: steady.
+        let flat = [1.0, 3.0, 2.0, 5.0, 4.0, 4.0, 5.0, 2.0, 3.0, 1.0];
+        let d = window_drift(&flat, 10).unwrap();
+        assert!(d.change.abs() < 1e-12 && d.steady, "{d:?}");
+        assert!(window_drift(&flat, 2).is_err());
+    }
 
     #[test]
     fn block_average_of_alternating_series() {

@@ -709,11 +709,11 @@ fn validate_tools(file: ToolsFile) -> Result<ToolPreset> {
             ),
         ));
     }
-    if !(2..=MAX_BLOCKS).contains(&w.blocks) {
+    if !(3..=MAX_BLOCKS).contains(&w.blocks) {
         return Err(SandfishError::invalid(
             "wedges.blocks",
             w.blocks,
-            format!("2 to {MAX_BLOCKS}"),
+            format!("3 to {MAX_BLOCKS} (the drift line needs 3)"),
         ));
     }
     for (i, &a) in w.sweep_angles_deg.iter().enumerate() {

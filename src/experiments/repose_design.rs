@@ -698,11 +698,14 @@ pub struct CalibrateOutcome {
     pub records: Vec<RunRecord>,
 }
 
+/// One simulation of a calibration table: a design run at a packing seed.
+pub type DesignTask = (DesignRun, u64);
+
 /// The design runs `config` selects (K already × `surface_energy_factor`) and the (run, seed)
 /// tasks in execution order: the Table 9 set at every seed first (the headline number), then
 /// seed 1 of every other run, then the other seeds of the subset, so that an interrupted table
 /// keeps the most useful part.
-pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<(DesignRun, u64)>)> {
+pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<DesignTask>)> {
     if config.seeds == 0 {
         return Err(SandfishError::invalid("calibrate.seeds", 0, ">= 1"));
     }
@@ -730,7 +733,7 @@ pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<(De
     }
     let (table9, others): (Vec<DesignRun>, Vec<DesignRun>) =
         design.iter().cloned().partition(|run| run.table == "9");
-    let mut tasks: Vec<(DesignRun, u64)> = Vec::new();
+    let mut tasks: Vec<DesignTask> = Vec::new();
     for run in &table9 {
         let seeds = if config.seed_subset.includes(run) {
             config.seeds

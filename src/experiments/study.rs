@@ -55,10 +55,11 @@ pub struct ToolStudy {
     pub bed_files: Vec<(String, String)>,
     pub sweep: Vec<ToolSummary>,
     pub serrated: Vec<ToolSummary>,
-    /// 2³ factorial effects on the resistance (A arrangement, B density, C tail height).
-    pub factorial: Option<Vec<FactorialEffect>>,
-    /// 40° wedge, first seed, in the larger bin; and the bin factor.
-    pub larger_bin: Option<(WedgeRun, SettledBed)>,
+    /// 2³ factorial effects on the resistance (A arrangement, B density, C tail height); None
+    /// if not all eight serrated wedges were asked for, Err(why) if a seed's run is missing.
+    pub factorial: Option<std::result::Result<Vec<FactorialEffect>, String>>,
+    /// 40° wedge, first seed, in the larger bin, or the guard error that stopped it.
+    pub larger_bin: Option<std::result::Result<(WedgeRun, SettledBed), String>>,
     /// The swing, or the error that stopped it (kept so that the wedge results survive).
     pub swing: Option<std::result::Result<(SwingResult, SettledBed), String>>,
 }
@@ -197,10 +198,22 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
         .zip(sweep_runs)
         .map(|(a, (runs, failed))| summarise(&format!("{a:.0}"), runs, failed, &reference))
         .collect::<Result<Vec<_>>>()?;
-    let complete = serrated_runs
+    let incomplete: Vec<String> = serrated_runs
         .iter()
-        .all(|(_, _, (runs, _))| runs.len() == preset.seeds.len());
-    let factorial = if serrated_runs.len() == 8 && complete {
+        .flat_map(|(letter, _, (_, failed))| {
+            failed
+                .iter()
+                .map(move |(seed, _)| format!("{letter} seed {seed}"))
+        })
+        .collect();
+    let factorial = if serrated_runs.len() != 8 {
+        None
+    } else if !incomplete.is_empty() {
+        Some(Err(format!(
+            "the blocked design needs every wedge at every seed; missing (overlap guard): {}",
+            incomplete.join(", ")
+        )))
+    } else {
         let sign = |b: bool| if b { 1i8 } else { -1 };
         let levels: Vec<Vec<i8>> = serrated_runs
             .iter()
@@ -216,9 +229,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
             .iter()
             .map(|(_, _, (runs, _))| runs.iter().map(|r| r.resistance.mean).collect())
             .collect();
-        Some(blocked_factorial(&levels, &responses)?)
-    } else {
-        None
+        Some(Ok(blocked_factorial(&levels, &responses)?))
     };
     let serrated = serrated_runs
         .into_iter()
@@ -236,7 +247,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
             progress("settle larger bin", t / tmax)
         })?;
         let tool = smooth_wedge(40.0, preset.tool_scale)?;
-        let run = run_wedge(
+        match run_wedge(
             preset,
             &bed,
             &model,
@@ -244,8 +255,12 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
             preset.seeds[0],
             WedgeOutputs::default(),
             &mut |t, tmax| progress("wedge 40° larger bin", t / tmax),
-        )?;
-        Some((run, bed))
+        ) {
+            Ok(run) => Some(Ok((run, bed))),
+            // Stopped by the overlap guard: reported, the wedge results stand.
+            Err(SandfishError::Simulation { message }) => Some(Err(message)),
+            Err(e) => return Err(e),
+        }
     } else {
         None
     };

@@ -9,7 +9,7 @@ use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilModel};
 use super::tool_run::{ToolRunRecord, ToolRunSpec, VtkOutput, run_tool};
 use crate::Result;
-use crate::analysis::window_stats::{BlockMean, block_average};
+use crate::analysis::window_stats::{BlockMean, WindowDrift, block_average, window_drift};
 use crate::geometry::TriangleMesh;
 use crate::geometry::motion::Motion;
 use crate::geometry::shapes::serrated::{SerratedWedgeParams, SerrationLevels, serrated_wedge};
@@ -72,6 +72,9 @@ pub struct WedgeRun {
     pub seed: u64,
     /// Mean −F_x over the window with its block standard error (N).
     pub resistance: BlockMean,
+    /// Drift of −F_x across the window (line through the block means): whether the window is
+    /// a steady state or a mean over a ramp (`docs/tools-in-soil.md` §4).
+    pub drift: WindowDrift,
     /// Mean vertical force on the tool over the window (N, +z up).
     pub vertical_force_n: f64,
     /// Time series (every step): time (s), −F_x (N).
@@ -153,6 +156,7 @@ fn summarise(
         .map(|(_, f)| f.z)
         .collect();
     let resistance = block_average(&window, preset.blocks)?;
+    let drift = window_drift(&window, preset.blocks)?;
     // A rigid translation keeps every normal and area, so the start mesh serves for the window.
     let triangle_pressure_pa = if rec.triangle_samples == 0 {
         None
@@ -171,6 +175,7 @@ fn summarise(
         label: tool.label.clone(),
         seed,
         resistance,
+        drift,
         vertical_force_n: vertical.iter().sum::<f64>() / vertical.len().max(1) as f64,
         series: rec
             .time_s

@@ -6,7 +6,7 @@ use super::{Section, markdown_table};
 use crate::Result;
 use crate::experiments::presets::ToolPreset;
 use crate::experiments::study::{StudyOptions, ToolStudy, ToolSummary, run_study};
-use crate::experiments::wedge::upper_face_pressure_map;
+use crate::experiments::wedge::{WedgeRun, upper_face_pressure_map};
 use crate::paper::tool_tables::{fig10_wedge_resistance, table11_serrated_wedges};
 use crate::plot::svg::{LinePlot, Series, SeriesStyle};
 use crate::theory::wedge_balance::resistance_curve;
@@ -59,6 +59,40 @@ fn csv(header: &str, rows: &[Vec<String>]) -> String {
         s.push('\n');
     }
     s
+}
+
+/// The sweep table's drift cell: mean relative change across the window over the seeds, and
+/// how many seeds' windows are steady.
+fn drift_cell(s: &ToolSummary) -> String {
+    format!(
+        "{:+.0} % ({}/{})",
+        100.0 * mean_relative_drift(s),
+        s.runs.iter().filter(|r| r.drift.steady).count(),
+        s.runs.len()
+    )
+}
+
+fn mean_relative_drift(s: &ToolSummary) -> f64 {
+    s.runs.iter().map(|r| r.drift.relative_change).sum::<f64>() / s.runs.len().max(1) as f64
+}
+
+/// CSV of −F_x every step for each seed's run of one tool: time (s), travel (m), one column per
+/// seed (rows up to the shortest run).
+fn force_series_csv(s: &ToolSummary, speed_m_s: f64) -> String {
+    let header = std::iter::once("time_s,travel_m".to_string())
+        .chain(s.runs.iter().map(|r| format!("minus_fx_n_seed{}", r.seed)))
+        .collect::<Vec<_>>()
+        .join(",");
+    let n = s.runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
+    let rows: Vec<Vec<String>> = (0..n)
+        .map(|i| {
+            let t = s.runs[0].series[i].0;
+            let mut row = vec![t.to_string(), (speed_m_s * t).to_string()];
+            row.extend(s.runs.iter().map(|r| r.series[i].1.to_string()));
+            row
+        })
+        .collect();
+    csv(&header, &rows)
 }
 
 /// Markdown, CSV and SVG of a finished study.
@@ -178,6 +212,7 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
             paper.map_or("–".into(), |v| format!("{v:.2}")),
             pn.map_or("–".into(), |v| format!("{v:.4}")),
             pn.map_or("–".into(), |v| format!("{:+.3}", s.normalised.mean - v)),
+            drift_cell(s),
         ]);
         csv_rows.push(vec![
             format!("{alpha}"),
@@ -187,6 +222,9 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
             format!("{}", s.normalised.half_width),
             format!("{}", s.normalised.sd),
             paper.map_or(String::new(), |v| v.to_string()),
+            mean_relative_drift(s).to_string(),
+            s.runs.iter().filter(|r| r.drift.steady).count().to_string(),
+            s.runs.len().to_string(),
         ]);
     }
     md.push_str("### Wedge-angle sweep (Figure 10)\n\n");
@@ -199,16 +237,54 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
             "paper R (N)",
             "paper R/R(40°)",
             "difference",
+            "window drift ΔR/R (steady seeds)",
         ],
         &rows,
     ));
     files.push((
         "wedge_sweep.csv".into(),
         csv(
-            "alpha_deg,resistance_n,resistance_ci95_n,normalised,normalised_ci95,normalised_seed_sd,paper_resistance_n",
+            "alpha_deg,resistance_n,resistance_ci95_n,normalised,normalised_ci95,normalised_seed_sd,paper_resistance_n,window_drift_relative_mean,steady_runs,runs",
             &csv_rows,
         ),
     ));
+    let all_runs: Vec<&WedgeRun> = study
+        .sweep
+        .iter()
+        .chain(&study.serrated)
+        .flat_map(|s| &s.runs)
+        .collect();
+    let steady = all_runs.iter().filter(|r| r.drift.steady).count();
+    let _ = writeln!(
+        md,
+        "\nSteady state: in {steady} of {} wedge runs the resistance shows no drift across the \
+         window (slope of the line through the {} block means, |t| < t_0.975; docs/tools-in-soil.md \
+         §4); the fitted change across the window is {:+.0} % of the window mean on average. {}\n",
+        all_runs.len(),
+        p.blocks,
+        100.0
+            * all_runs
+                .iter()
+                .map(|r| r.drift.relative_change)
+                .sum::<f64>()
+            / all_runs.len().max(1) as f64,
+        if 2 * steady >= all_runs.len() {
+            "The window mean is a steady-state resistance for most runs."
+        } else {
+            "The window mean is a mean over a rising (or falling) force, not a steady-state \
+             resistance; compare tools only as paired means over the same window."
+        }
+    );
+    if let Some(s40) = study.sweep.iter().find(|s| s.label == "40") {
+        files.push((
+            "wedge_40_force_series.csv".into(),
+            force_series_csv(s40, p.speed_m_s),
+        ));
+        md.push_str(
+            "Force series of the 40° wedge, every step and seed: `wedge_40_force_series.csv` \
+             (time, travel, −F_x per seed).\n",
+        );
+    }
     let argmin = study
         .sweep
         .iter()
@@ -402,7 +478,10 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
                 if lo > 0.0 { "excludes" } else { "includes" }
             );
         }
-        if let Some(effects) = &study.factorial {
+        if let Some(Err(why)) = &study.factorial {
+            let _ = writeln!(md, "2³ factorial not computed: {why}.\n");
+        }
+        if let Some(Ok(effects)) = &study.factorial {
             let rows: Vec<Vec<String>> = effects
                 .iter()
                 .map(|e| {
@@ -471,7 +550,15 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
         md.push('\n');
     }
 
-    if let Some((run, bed)) = &study.larger_bin {
+    if let Some(Err(e)) = &study.larger_bin {
+        let _ = writeln!(
+            md,
+            "### Bin size check\n\nThe 40° run in the {} × larger bin stopped: {e}. No wall-effect \
+             check at this scale.\n",
+            p.larger_bin_factor
+        );
+    }
+    if let Some(Ok((run, bed))) = &study.larger_bin {
         let base = study
             .sweep
             .iter()
