@@ -370,6 +370,10 @@ impl Packing {
     }
 }
 
+/// Most particles one fill may hold: a typo in a length (mm written as m) must give an error,
+/// not exhaust the memory. The paper-scale tool bin, the largest preset, is ≈ 2·10⁶.
+pub const MAX_FILL_PARTICLES: usize = 10_000_000;
+
 /// Integer particle counts per class for `target` (step 1 of the module docs).
 ///
 /// Largest-remainder rounding: nᵢ = ⌊xᵢ⌋, then the leftover count goes one each to the classes
@@ -437,6 +441,19 @@ pub fn class_counts(
             "factory.target",
             format!("{target:?}"),
             "a target holding at least one particle",
+        ));
+    }
+    if total > MAX_FILL_PARTICLES {
+        return Err(SandfishError::invalid(
+            "factory.target",
+            format!(
+                "{target:?} in a region of {:.3e} m^3: {total} particles",
+                region.volume_m3()
+            ),
+            format!(
+                "at most {MAX_FILL_PARTICLES} particles (about 1 kB each with their contacts); \
+                 check the region's lengths (metres) or coarse-grain"
+            ),
         ));
     }
     let mut counts: Vec<usize> = ideal.iter().map(|x| x.floor() as usize).collect();
@@ -605,6 +622,25 @@ mod tests {
             radius_m: 0.02,
             height_m: 0.04,
         }
+    }
+
+    #[test]
+    fn a_fill_too_large_for_memory_is_refused_before_allocating() {
+        // A 1 m³ box of the paper's grains (a bin written in mm read as m would be far larger):
+        // 0.38 m³ of solid at a number-mean volume of ≈ 2 mm³ is ≈ 2·10⁸ particles.
+        let dist = SizeDistribution::paper_sandy_loam().unwrap();
+        let region = Region::Box {
+            min_m: Vector3::zeros(),
+            max_m: Vector3::new(1.0, 1.0, 1.0),
+        };
+        let e = class_counts(&dist, &region, FillTarget::PackingFraction(0.38)).unwrap_err();
+        let message = e.to_string();
+        assert!(
+            message.contains("factory.target") && message.contains("at most 10000000"),
+            "{message}"
+        );
+        let e = class_counts(&dist, &region, FillTarget::Count(MAX_FILL_PARTICLES + 1));
+        assert!(e.is_err());
     }
 
     /// Realized mass fractions deviate from the targets only by the rounding of counts:
