@@ -5,7 +5,8 @@
 
 use sandfish::experiments::repose::{ReposeFactors, ReposePreset};
 use sandfish::experiments::repose_design::{
-    CalibrateConfig, RunnerOptions, SeedSubset, calibrate, design_tasks, paper_design, table9_run,
+    CalibrateConfig, FrictionReading, RunnerOptions, SeedSubset, calibrate, design_tasks,
+    paper_design, table9_run,
 };
 use sandfish::paper::calibration_tables::table4_factor_levels;
 
@@ -86,6 +87,7 @@ fn config(seeds: u64, seed_subset: SeedSubset, only_runs: Option<&[&str]>) -> Ca
         },
         verify: false,
         surface_energy_factor: 1.0,
+        friction_reading: FrictionReading::AsPrinted,
     }
 }
 
@@ -163,4 +165,43 @@ fn unknown_run_ids_and_bad_factors_are_refused_before_any_simulation() {
     cfg.surface_energy_factor = -1.0;
     let message = calibrate(&cfg).unwrap_err().to_string();
     assert!(message.contains("surface_energy_factor"), "{message}");
+}
+
+#[test]
+fn friction_readings_exchange_the_named_columns_only() {
+    // PB run 6 prints E = 1.2, F = 0.1, H = 1.2, J = 0.7.
+    let mut cfg = config(1, SeedSubset::All, Some(&["pb06"]));
+    let factors = |cfg: &CalibrateConfig| design_tasks(cfg).unwrap().1[0].0.factors;
+    let printed = factors(&cfg);
+    assert_eq!(
+        (printed.static_friction_pp, printed.rolling_friction_pp),
+        (1.2, 0.1)
+    );
+    cfg.friction_reading = FrictionReading::SwappedParticleParticle;
+    let pp = factors(&cfg);
+    assert_eq!((pp.static_friction_pp, pp.rolling_friction_pp), (0.1, 1.2));
+    assert_eq!((pp.static_friction_pw, pp.rolling_friction_pw), (1.2, 0.7));
+    cfg.friction_reading = FrictionReading::SwappedBoth;
+    let all = factors(&cfg);
+    assert_eq!(
+        (all.static_friction_pw, all.rolling_friction_pw),
+        (0.7, 1.2)
+    );
+    assert_eq!(
+        ReposeFactors {
+            static_friction_pp: printed.static_friction_pp,
+            rolling_friction_pp: printed.rolling_friction_pp,
+            static_friction_pw: printed.static_friction_pw,
+            rolling_friction_pw: printed.rolling_friction_pw,
+            ..all
+        },
+        printed,
+        "nothing else changes"
+    );
+    assert!(
+        FrictionReading::from_name("swapped")
+            .unwrap_err()
+            .to_string()
+            .contains("friction_reading")
+    );
 }

@@ -5,7 +5,8 @@ use clap::Args;
 use sandfish::experiments::experiment_files::ReposeExperiment;
 use sandfish::experiments::repose::ReposePreset;
 use sandfish::experiments::repose_design::{
-    CalibrateConfig, RunnerOptions, SeedSubset, calibrate, parity_plot, results_csv,
+    CalibrateConfig, FrictionReading, RunnerOptions, SeedSubset, calibrate, parity_plot,
+    results_csv,
 };
 use sandfish::report::write_atomically;
 use sandfish::{Result, SandfishError};
@@ -49,6 +50,10 @@ pub struct CalibrateArgs {
     /// Multiply every run's surface energy K by this (investigation: 0 = no cohesion).
     #[arg(long, default_value_t = 1.0)]
     surface_energy_factor: f64,
+    /// Read the friction columns as printed (E, H static; F, J rolling) or exchanged:
+    /// swapped-pp (E ↔ F) or swapped-all (E ↔ F, H ↔ J). Investigation of docs/repose.md.
+    #[arg(long, default_value = "printed")]
+    friction_reading: String,
 }
 
 /// Run, write results.csv, parity.svg, summary.md; print the summary.
@@ -66,6 +71,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         "table9" => SeedSubset::Table9,
         list => SeedSubset::Listed(list.split(',').map(|id| id.trim().to_string()).collect()),
     };
+    let friction_reading = FrictionReading::from_name(&args.friction_reading)?;
     let (preset, source) = match &args.scenario {
         Some(path) => (
             ReposeExperiment::from_file(path)?.preset,
@@ -89,10 +95,11 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         },
         verify: !args.no_verify,
         surface_energy_factor: args.surface_energy_factor,
+        friction_reading,
     })?;
     let md = format!(
         "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{} --jobs {} \
-         --surface-energy-factor {}\n\n\
+         --surface-energy-factor {} --friction-reading {}\n\n\
          Wall time of this invocation: {:.0} s (runs found in {}/runs were not recomputed).\n\n{}",
         preset.name,
         args.seeds,
@@ -102,6 +109,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
             .map_or(String::new(), |ids| format!(" --runs {}", ids.join(","))),
         args.jobs,
         args.surface_energy_factor,
+        args.friction_reading,
         started.elapsed().as_secs_f64(),
         args.out.display(),
         outcome.markdown(&preset)

@@ -199,20 +199,38 @@ fn check_run_inputs(runs: &Path, tasks: &[(DesignRun, u64)], preset: &ReposePres
     let text = run_inputs_text(tasks, preset);
     match std::fs::read_to_string(&path) {
         Ok(existing) => {
-            // Design runs of a verification pass are a subset; compare line by line.
+            // Every line must be known, except the runs of ids the folder has not seen yet
+            // (a later invocation with more `--runs`), which are added, and the verification
+            // runs (their factors depend on the analysis).
             let known: std::collections::BTreeSet<&str> = existing.lines().collect();
-            let all_known = text
+            let known_ids: std::collections::BTreeSet<&str> = existing
                 .lines()
-                .all(|l| known.contains(l) || l.starts_with("verify "));
-            if all_known {
+                .filter_map(|l| l.split_once(" ReposeFactors").map(|(id, _)| id))
+                .collect();
+            let mut added = String::new();
+            for line in text.lines() {
+                if known.contains(line) || line.starts_with("verify ") {
+                    continue;
+                }
+                match line.split_once(" ReposeFactors") {
+                    Some((id, _)) if !known_ids.contains(id) => {
+                        added.push_str(line);
+                        added.push('\n');
+                    }
+                    _ => {
+                        return Err(SandfishError::invalid(
+                            "calibrate.out",
+                            path.display(),
+                            "a folder whose runs/inputs.txt matches this preset and these factors \
+                             (use a new --out folder for other inputs)",
+                        ));
+                    }
+                }
+            }
+            if added.is_empty() {
                 Ok(())
             } else {
-                Err(SandfishError::invalid(
-                    "calibrate.out",
-                    path.display(),
-                    "a folder whose runs/inputs.txt matches this preset and these factors \
-                     (use a new --out folder for other inputs)",
-                ))
+                write_atomically(&path, format!("{existing}{added}").as_bytes())
             }
         }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -680,6 +698,51 @@ pub struct CalibrateConfig {
     /// (docs/repose.md, "Results and investigation"): 0 runs the 46 sets without cohesion, to
     /// separate the frictional response from the JKR one. The tables show the scaled K.
     pub surface_energy_factor: f64,
+    /// Which of the paper's columns are read as static and which as rolling friction
+    /// (investigation; the default is the tables as printed).
+    pub friction_reading: FrictionReading,
+}
+
+/// How the design's friction columns are read (docs/repose.md, "Results and investigation",
+/// finding 4). The paper prints E = particle–particle static friction (0.2–1.2) and F = rolling
+/// friction (0.1–0.7), H and J the same for particle–steel; its own responses behave as if the
+/// labels were the other way round, which these readings test. Not a correction of the data:
+/// the tables stay as printed and the reading is named in every output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrictionReading {
+    /// E and H static, F and J rolling friction, as printed.
+    AsPrinted,
+    /// E and F exchanged (particle–particle); H and J as printed.
+    SwappedParticleParticle,
+    /// E ↔ F and H ↔ J exchanged.
+    SwappedBoth,
+}
+
+impl FrictionReading {
+    /// `printed`, `swapped-pp` or `swapped-all`.
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "printed" => Ok(Self::AsPrinted),
+            "swapped-pp" => Ok(Self::SwappedParticleParticle),
+            "swapped-all" => Ok(Self::SwappedBoth),
+            other => Err(SandfishError::invalid(
+                "calibrate.friction_reading",
+                other,
+                "printed, swapped-pp or swapped-all",
+            )),
+        }
+    }
+
+    /// The factors as this reading interprets them.
+    pub fn apply(self, mut f: ReposeFactors) -> ReposeFactors {
+        if self != Self::AsPrinted {
+            std::mem::swap(&mut f.static_friction_pp, &mut f.rolling_friction_pp);
+        }
+        if self == Self::SwappedBoth {
+            std::mem::swap(&mut f.static_friction_pw, &mut f.rolling_friction_pw);
+        }
+        f
+    }
 }
 
 /// Everything the 46-run comparison produced.
@@ -730,6 +793,7 @@ pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<Des
     }
     for run in &mut design {
         run.factors.surface_energy_j_m2 *= k_factor;
+        run.factors = config.friction_reading.apply(run.factors);
     }
     let (table9, others): (Vec<DesignRun>, Vec<DesignRun>) =
         design.iter().cloned().partition(|run| run.table == "9");
@@ -773,6 +837,7 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
         && let Some(mut factors) = rc.verification_factors()
     {
         factors.surface_energy_j_m2 *= k_factor;
+        let factors = config.friction_reading.apply(factors);
         let run = DesignRun {
             id: "verify".into(),
             table: "verify".into(),
@@ -847,5 +912,34 @@ impl CalibrateOutcome {
             None => md.push_str("\nNo verification run (no 53° solution inside the Box–Behnken cube, or not requested).\n"),
         }
         md
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_folder_accepts_new_runs_but_refuses_changed_ones() {
+        let dir = std::env::temp_dir().join(format!("sandfish_guard_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let preset = ReposePreset::quick();
+        let design = paper_design().unwrap();
+        let task = |id: &str| {
+            let run = design.iter().find(|r| r.id == id).unwrap().clone();
+            (run, 1)
+        };
+        // First `--runs pb01`, then `--runs pb01,pb02`: pb02 is added to the record.
+        check_run_inputs(&dir, &[task("pb01")], &preset).unwrap();
+        check_run_inputs(&dir, &[task("pb01"), task("pb02")], &preset).unwrap();
+        let text = std::fs::read_to_string(dir.join("inputs.txt")).unwrap();
+        assert!(text.contains("\npb02 ReposeFactors"), "{text}");
+        // pb02 with other factors (e.g. another --surface-energy-factor) is refused.
+        let (mut changed, seed) = task("pb02");
+        changed.factors.surface_energy_j_m2 = 1.0;
+        let err = check_run_inputs(&dir, &[(changed, seed)], &preset).unwrap_err();
+        assert!(err.to_string().contains("calibrate.out"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

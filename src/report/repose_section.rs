@@ -7,7 +7,8 @@ use super::Section;
 use crate::Result;
 use crate::experiments::repose::ReposePreset;
 use crate::experiments::repose_design::{
-    CalibrateConfig, RunnerOptions, SeedSubset, calibrate, parity_plot, results_csv,
+    CalibrateConfig, FrictionReading, RunnerOptions, SeedSubset, calibrate, parity_plot,
+    results_csv,
 };
 
 /// Packing seeds of the Table 9 set in the report (the other runs: seed 1).
@@ -30,6 +31,7 @@ pub fn section() -> Result<Section> {
         },
         verify: true,
         surface_energy_factor: 1.0,
+        friction_reading: FrictionReading::AsPrinted,
     })?;
     let mut md = format!(
         "The paper's 46 calibration parameter sets (Tables 5, 7, 8; the factors a table does not \
