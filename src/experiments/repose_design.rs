@@ -399,6 +399,9 @@ pub struct RunSummary {
     pub at_rest: bool,
     /// Seeds whose pile gave no angle (e.g. the column stood); not in `angles_deg`.
     pub failed_seeds: usize,
+    /// Height of the pile's top above the plate per seed, every seed (m): for a standing
+    /// column the number that compares scales.
+    pub pile_heights_m: Vec<f64>,
 }
 
 /// Agreement of sandfish's angles with the paper's.
@@ -427,6 +430,7 @@ pub fn summarize(design: &[DesignRun], records: &[RunRecord]) -> Vec<RunSummary>
             }
             mine.sort_by_key(|r| r.seed);
             let failed = mine.iter().filter(|r| !r.angle_deg.is_finite()).count();
+            let pile_heights_m: Vec<f64> = mine.iter().map(|r| r.pile_height_m).collect();
             let angles_deg: Vec<f64> = mine
                 .iter()
                 .map(|r| r.angle_deg)
@@ -440,6 +444,7 @@ pub fn summarize(design: &[DesignRun], records: &[RunRecord]) -> Vec<RunSummary>
                     seed_sd_deg: None,
                     at_rest: false,
                     failed_seeds: failed,
+                    pile_heights_m,
                 });
             }
             let n = angles_deg.len() as f64;
@@ -456,6 +461,7 @@ pub fn summarize(design: &[DesignRun], records: &[RunRecord]) -> Vec<RunSummary>
                 run: run.clone(),
                 at_rest: mine.iter().all(|r| r.at_rest),
                 failed_seeds: failed,
+                pile_heights_m,
                 angles_deg,
                 mean_deg,
                 seed_sd_deg,
@@ -517,7 +523,7 @@ const FACTOR_HEADER: [&str; 10] = [
 /// seeds, per-seed angles, seed sd), difference.
 pub fn results_csv(summaries: &[RunSummary]) -> String {
     let mut s = format!(
-        "id,table,run,{},paper_angle_deg,sandfish_angle_deg,seed_angles_deg,seed_sd_deg,difference_deg,at_rest,failed_seeds\n",
+        "id,table,run,{},paper_angle_deg,sandfish_angle_deg,seed_angles_deg,seed_sd_deg,difference_deg,at_rest,failed_seeds,seed_pile_heights_m\n",
         FACTOR_HEADER.join(",")
     );
     for r in summaries {
@@ -530,7 +536,7 @@ pub fn results_csv(summaries: &[RunSummary]) -> String {
             .collect();
         let paper = r.run.paper_angle_deg;
         s.push_str(&format!(
-            "{},{},{},{},{},{:.3},{},{},{},{},{}\n",
+            "{},{},{},{},{},{:.3},{},{},{},{},{},{}\n",
             r.run.id,
             r.run.table,
             r.run.run,
@@ -545,7 +551,12 @@ pub fn results_csv(summaries: &[RunSummary]) -> String {
             r.seed_sd_deg.map_or(String::new(), |v| format!("{v:.3}")),
             paper.map_or(String::new(), |p| format!("{:.3}", r.mean_deg - p)),
             r.at_rest,
-            r.failed_seeds
+            r.failed_seeds,
+            r.pile_heights_m
+                .iter()
+                .map(|h| format!("{h:.5}"))
+                .collect::<Vec<_>>()
+                .join(";")
         ));
     }
     s
@@ -575,6 +586,11 @@ pub fn results_markdown(summaries: &[RunSummary]) -> String {
                 } else {
                     "no".into()
                 },
+                r.pile_heights_m
+                    .iter()
+                    .map(|h| format!("{:.1}", h * 1e3))
+                    .collect::<Vec<_>>()
+                    .join(" / "),
             ]
         })
         .collect();
@@ -587,6 +603,7 @@ pub fn results_markdown(summaries: &[RunSummary]) -> String {
             "seed sd (°)",
             "difference (°)",
             "at rest",
+            "pile top (mm), per seed",
         ],
         &rows,
     )
