@@ -14,7 +14,7 @@ use sandfish::experiments::experiment_files::{
     TOOLS_QUICK_TOML, experiment_kind,
 };
 use sandfish::experiments::presets::ToolPreset;
-use sandfish::experiments::repose::{ReposeFactors, ReposePreset, TimeStepRule};
+use sandfish::experiments::repose::{ReposeFactors, ReposeJkr, ReposePreset, TimeStepRule};
 use sandfish::experiments::soil_bin::SoilBinSpec;
 use std::path::Path;
 
@@ -112,6 +112,7 @@ fn repose_expected(name: &str, k: f64, time_step: TimeStepRule, sectors: usize) 
         check_interval_s: 0.005,
         sectors,
         rolling_resistance: RollingResistance::Constraint,
+        jkr_model: ReposeJkr::JkrEdem,
     }
 }
 
@@ -785,4 +786,22 @@ fn every_value_of_every_experiment_file_mutated_never_panics() {
             never_panics(&mutate(text, line, 0, 0));
         }
     }
+}
+
+#[test]
+fn repose_files_choose_the_jkr_law() {
+    let with = |value: &str| {
+        set(
+            REPOSE_QUICK_TOML,
+            "grains",
+            "rolling_resistance",
+            &format!("\"constraint\"\njkr_model = {value}"),
+        )
+    };
+    let hysteretic = ReposeExperiment::from_toml_str(&with("\"jkr_hysteretic\""), "t").unwrap();
+    assert_eq!(hysteretic.preset.jkr_model, ReposeJkr::JkrHysteretic);
+    // Absent: EDEM's law, the paper's.
+    let quick = ReposeExperiment::from_toml_str(REPOSE_QUICK_TOML, "t").unwrap();
+    assert_eq!(quick.preset.jkr_model, ReposeJkr::JkrEdem);
+    assert_error(repose_err(&with("\"dmt\"")), &["jkr_model", "dmt"]);
 }

@@ -15,7 +15,9 @@ use serde::Deserialize;
 use std::path::Path;
 
 use super::presets::ToolPreset;
-use super::repose::{MIN_SETTLE_S, ReposeFactors, ReposePreset, ReposeRun, TimeStepRule};
+use super::repose::{
+    MIN_SETTLE_S, ReposeFactors, ReposeJkr, ReposePreset, ReposeRun, TimeStepRule,
+};
 use super::soil_bin::SoilBinSpec;
 use crate::{Result, SandfishError};
 
@@ -230,6 +232,9 @@ struct GrainsSection {
     /// `constraint` (default) or `explicit_torque`.
     #[serde(default)]
     rolling_resistance: RollingResistance,
+    /// `jkr_edem` (default) or `jkr_hysteretic`.
+    #[serde(default)]
+    jkr_model: ReposeJkr,
 }
 
 /// `[apparatus]`.
@@ -454,6 +459,7 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
             check_interval_s: c.check_interval_s,
             sectors,
             rolling_resistance: g.rolling_resistance,
+            jkr_model: g.jkr_model,
         },
     })
 }
@@ -491,7 +497,7 @@ impl ReposeExperiment {
         };
         format!(
             "repose experiment `{}`: {}\n\
-             grains: k = {} (diameters {}/{}/{} mm), fill solid fraction {}, rolling resistance {:?}\n\
+             grains: k = {} (diameters {}/{}/{} mm), fill solid fraction {}, rolling resistance {:?}, {:?}\n\
              apparatus: cylinder radius {} m ({} faces), fill {} m + {} m headroom, lift {} m/s\n\
              time step: {step}\n\
              criteria: settle < {} m/s (≤ {} s), rest < {} m/s (≤ {} s), every {} s; {} sectors\n\
@@ -504,6 +510,7 @@ impl ReposeExperiment {
             3.0 * p.coarse_grain_k,
             p.fill_packing_fraction,
             p.rolling_resistance,
+            p.jkr_model,
             p.cylinder_radius_m,
             p.cylinder_faces,
             p.fill_height_m,

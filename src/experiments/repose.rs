@@ -187,22 +187,20 @@ impl ReposeFactors {
         )
     }
 
-    fn cohesion(gamma: f64) -> CohesionModel {
-        if gamma > 0.0 {
-            CohesionModel::JkrEdem
-        } else {
-            CohesionModel::None
-        }
-    }
-
-    /// Particle–particle pair with surface energy `gamma` (J/m², after coarse graining).
-    fn pair_pp(&self, gamma: f64) -> Result<InteractionPair> {
+    /// Particle–particle pair with surface energy `gamma` (J/m², after coarse graining),
+    /// carried by the JKR law `jkr` (plain Hertz–Mindlin when γ = 0).
+    fn pair_pp(&self, gamma: f64, jkr: ReposeJkr) -> Result<InteractionPair> {
+        let cohesion = match (gamma > 0.0, jkr) {
+            (false, _) => CohesionModel::None,
+            (true, ReposeJkr::JkrEdem) => CohesionModel::JkrEdem,
+            (true, ReposeJkr::JkrHysteretic) => CohesionModel::JkrHysteretic,
+        };
         InteractionPair::new(
             self.restitution_pp,
             self.static_friction_pp,
             self.rolling_friction_pp,
             gamma,
-            Self::cohesion(gamma),
+            cohesion,
         )
     }
 
@@ -220,6 +218,18 @@ impl ReposeFactors {
             CohesionModel::None,
         )
     }
+}
+
+/// Which JKR law carries the surface energy K between grains (`[grains] jkr_model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReposeJkr {
+    /// EDEM's non-hysteretic Hertz–Mindlin with JKR (the paper's model; default).
+    #[default]
+    JkrEdem,
+    /// The classical hysteretic JKR (contact forms at δ = 0, breaks at δ_min): an
+    /// investigation of "JKR details" (docs/repose.md).
+    JkrHysteretic,
 }
 
 /// How the time step is chosen.
@@ -274,6 +284,8 @@ pub struct ReposePreset {
     /// How rolling resistance is applied (the default constraint, or EDEM's explicit torque
     /// for comparison).
     pub rolling_resistance: RollingResistance,
+    /// Which JKR law carries K (EDEM's by default).
+    pub jkr_model: ReposeJkr,
 }
 
 impl ReposePreset {
@@ -399,7 +411,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         preset.coarse_grain_k,
         CoarseGrainRule::FixedApparatus,
     )?;
-    let pp = f.pair_pp(scaled.surface_energy_pp_j_m2)?;
+    let pp = f.pair_pp(scaled.surface_energy_pp_j_m2, preset.jkr_model)?;
     let pw = f.pair_pw()?;
 
     // Fill: the loose random packing inside the cylinder (radius 0.1 mm short of the faces).
