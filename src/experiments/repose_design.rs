@@ -191,6 +191,10 @@ fn run_inputs_text(tasks: &[(DesignRun, u64)], preset: &ReposePreset) -> String 
     text
 }
 
+/// Preset fields added after result folders were recorded, at the value that reproduces the
+/// earlier runs: a record without the line ran with that value.
+const PRESET_LINES_ADDED_WITH_DEFAULTS: [&str; 1] = ["    jkr_model: JkrEdem,"];
+
 /// Resumption guard: `runs/inputs.txt` records the inputs of the folder's runs. A folder
 /// without it gets it; a folder whose runs came from other inputs (another preset file with
 /// the same name, another `--surface-energy-factor`) is refused instead of mixed.
@@ -209,7 +213,10 @@ fn check_run_inputs(runs: &Path, tasks: &[(DesignRun, u64)], preset: &ReposePres
                 .collect();
             let mut added = String::new();
             for line in text.lines() {
-                if known.contains(line) || line.starts_with("verify ") {
+                if known.contains(line)
+                    || line.starts_with("verify ")
+                    || PRESET_LINES_ADDED_WITH_DEFAULTS.contains(&line)
+                {
                     continue;
                 }
                 match line.split_once(" ReposeFactors") {
@@ -1099,6 +1106,16 @@ mod tests {
         check_run_inputs(&dir, &[task("pb01"), task("pb02")], &preset).unwrap();
         let text = std::fs::read_to_string(dir.join("inputs.txt")).unwrap();
         assert!(text.contains("\npb02 ReposeFactors"), "{text}");
+        // A record from before `jkr_model` existed ran EDEM's law: still accepted.
+        let older = text.replace(PRESET_LINES_ADDED_WITH_DEFAULTS[0], "");
+        assert_ne!(older, text);
+        std::fs::write(dir.join("inputs.txt"), &older).unwrap();
+        check_run_inputs(&dir, &[task("pb01")], &preset).unwrap();
+        let hysteretic = ReposePreset {
+            jkr_model: super::super::repose::ReposeJkr::JkrHysteretic,
+            ..preset.clone()
+        };
+        assert!(check_run_inputs(&dir, &[task("pb01")], &hysteretic).is_err());
         // pb02 with other factors (e.g. another --surface-energy-factor) is refused.
         let (mut changed, seed) = task("pb02");
         changed.factors.surface_energy_j_m2 = 1.0;
