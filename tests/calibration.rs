@@ -604,3 +604,18 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn identical_replicates_give_no_lack_of_fit_test() {
+    // Table 8's design with every centre replicate (runs 2, 12, 16, 20, 29) at the same angle,
+    // as a deterministic engine gives for one input at one seed: SS_PE = 0, so there is no
+    // lack-of-fit F (it would be infinite), and the rest of the ANOVA still stands.
+    let (x, mut y) = chain::table8_actual().unwrap();
+    for run in [12usize, 16, 20, 29] {
+        y[run - 1] = y[1];
+    }
+    let fit = fit_quadratic(&chain::RSM_FACTORS, &x, &y).unwrap();
+    let a = model_anova(&x, &y, &fit.least_squares).unwrap();
+    assert!(a.lack_of_fit.is_none(), "{:?}", a.lack_of_fit);
+    assert!(a.r_squared.is_finite() && a.f_value.is_finite());
+}

@@ -156,7 +156,9 @@ pub fn model_anova(points: &[Vec<f64>], y: &[f64], fit: &LeastSquares) -> Result
     let y_hat_max = fit.fitted.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let y_hat_min = fit.fitted.iter().copied().fold(f64::INFINITY, f64::min);
     let (ss_pe, df_pe) = pure_error(points, y);
-    let lack_of_fit = (df_pe > 0 && df_residual > df_pe).then(|| {
+    // Replicates that agree to the bit (a deterministic engine re-running one input) leave no
+    // pure error to test against: no lack-of-fit test rather than an infinite F.
+    let lack_of_fit = (df_pe > 0 && ss_pe > 0.0 && df_residual > df_pe).then(|| {
         let df_lof = df_residual - df_pe;
         let ss_lof = ss_residual - ss_pe;
         let f = (ss_lof / df_lof as f64) / (ss_pe / df_pe as f64);
