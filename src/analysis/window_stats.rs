@@ -17,23 +17,29 @@ pub struct BlockMean {
     pub blocks: usize,
 }
 
+/// The means of `blocks` contiguous blocks of equal length (a remainder at the end is
+/// dropped); at least `min_blocks` blocks and one sample per block, else an error on `field`.
+fn block_means(field: &str, samples: &[f64], blocks: usize, min_blocks: usize) -> Result<Vec<f64>> {
+    if blocks < min_blocks || samples.len() < blocks {
+        return Err(SandfishError::invalid(
+            field,
+            format!("{blocks} blocks of {} samples", samples.len()),
+            format!("at least {min_blocks} blocks and one sample per block"),
+        ));
+    }
+    let len = samples.len() / blocks;
+    Ok(samples
+        .chunks_exact(len)
+        .take(blocks)
+        .map(|c| c.iter().sum::<f64>() / len as f64)
+        .collect())
+}
+
 /// Block average (Flyvbjerg & Petersen 1989): the series is cut into `blocks` contiguous blocks
 /// of equal length (a remainder at the end is dropped); if the blocks are longer than the
 /// correlation time their means are independent and SE = s_B/√B.
 pub fn block_average(samples: &[f64], blocks: usize) -> Result<BlockMean> {
-    if blocks < 2 || samples.len() < blocks {
-        return Err(SandfishError::invalid(
-            "block_average.blocks",
-            format!("{blocks} blocks of {} samples", samples.len()),
-            "at least 2 blocks and one sample per block",
-        ));
-    }
-    let len = samples.len() / blocks;
-    let means: Vec<f64> = samples
-        .chunks_exact(len)
-        .take(blocks)
-        .map(|c| c.iter().sum::<f64>() / len as f64)
-        .collect();
+    let means = block_means("block_average.blocks", samples, blocks, 2)?;
     let (mean, sd) = mean_and_sd(&means);
     Ok(BlockMean {
         mean,
@@ -62,19 +68,7 @@ pub struct WindowDrift {
 /// [`WindowDrift`] of `samples` cut into `blocks` blocks (at least 3; a remainder is dropped as
 /// in [`block_average`]).
 pub fn window_drift(samples: &[f64], blocks: usize) -> Result<WindowDrift> {
-    if blocks < 3 || samples.len() < blocks {
-        return Err(SandfishError::invalid(
-            "window_drift.blocks",
-            format!("{blocks} blocks of {} samples", samples.len()),
-            "at least 3 blocks and one sample per block",
-        ));
-    }
-    let len = samples.len() / blocks;
-    let means: Vec<f64> = samples
-        .chunks_exact(len)
-        .take(blocks)
-        .map(|c| c.iter().sum::<f64>() / len as f64)
-        .collect();
+    let means = block_means("window_drift.blocks", samples, blocks, 3)?;
     let b = blocks as f64;
     let x_mean = 0.5 * (b - 1.0);
     let y_mean = means.iter().sum::<f64>() / b;
