@@ -627,7 +627,7 @@ mod tests {
     #[test]
     fn a_fill_too_large_for_memory_is_refused_before_allocating() {
         // A 1 m³ box of the paper's grains (a bin written in mm read as m would be far larger):
-        // 0.38 m³ of solid at a number-mean volume of ≈ 2 mm³ is ≈ 2·10⁸ particles.
+        // 0.38 m³ of solid at a number-mean volume of ≈ 3.5 mm³ is ≈ 1·10⁸ particles.
         let dist = SizeDistribution::paper_sandy_loam().unwrap();
         let region = Region::Box {
             min_m: Vector3::zeros(),
