@@ -73,20 +73,23 @@ impl TriangleGrid {
         let d = count(cell);
         self.dims = [d.x, d.y, d.z];
         let n_cells = self.dims.iter().product::<usize>();
-        let mut counts = vec![0u32; n_cells + 1];
-        // Two passes (count, fill) give a CSR list in triangle order within each cell.
+        // Two passes (count, fill) give a CSR list in triangle order within each cell. The
+        // grid's own vectors are cleared and refilled, not reallocated: a moving mesh is
+        // re-binned every few hundred steps and the grid can hold millions of cells.
+        let mut cursor = vec![0u32; n_cells + 1];
         for pass in 0..2 {
-            let mut fill = if pass == 1 {
-                let mut s = vec![0u32; n_cells + 1];
-                for c in 0..n_cells {
-                    s[c + 1] = s[c] + counts[c];
+            if pass == 1 {
+                self.cell_start.clear();
+                self.cell_start.resize(n_cells + 1, 0);
+                for (c, &count) in cursor[..n_cells].iter().enumerate() {
+                    self.cell_start[c + 1] = self.cell_start[c] + count;
                 }
-                self.cell_triangles = vec![0; s[n_cells] as usize];
-                self.cell_start = s.clone();
-                s
-            } else {
-                Vec::new()
-            };
+                self.cell_triangles.clear();
+                self.cell_triangles
+                    .resize(self.cell_start[n_cells] as usize, 0);
+                // The counts are spent: the same buffer becomes each cell's fill position.
+                cursor.copy_from_slice(&self.cell_start);
+            }
             for t in 0..mesh.triangles().len() {
                 let [a, b, c] = mesh.triangle_vertices(t);
                 let tlo = a.inf(&b).inf(&c) - Vector3::repeat(e);
@@ -98,10 +101,10 @@ impl TriangleGrid {
                         for i in ilo[0]..=ihi[0] {
                             let id = i + self.dims[0] * (j + self.dims[1] * k);
                             if pass == 0 {
-                                counts[id] += 1;
+                                cursor[id] += 1;
                             } else {
-                                self.cell_triangles[fill[id] as usize] = t as u32;
-                                fill[id] += 1;
+                                self.cell_triangles[cursor[id] as usize] = t as u32;
+                                cursor[id] += 1;
                             }
                         }
                     }
