@@ -255,13 +255,17 @@ mod tests {
         let d = window_drift(&[0.0, 1.0, 3.0], 3).unwrap();
         assert!((d.change - 3.0).abs() < 1e-12, "{d:?}");
         assert!((d.relative_change - 3.0 / (4.0 / 3.0)).abs() < 1e-12);
-        // A ramp 1..=10 with ±0.1 alternating noise: change ≈ 9, t ≫ t_{0.975,8} = 2.31.
+        // A ramp 1..=10 with ±0.1 alternating noise (+ at even i): the noise adds
+        // Σ(i − 4.5)(±0.1) = −0.5 to Sxy; with Sxx = 82.5 the slope is 1 − 0.5/82.5 and the change
+        // 9 (1 − 0.5/82.5) = 8.94545… (hand computation, to round-off); t ≫ t_{0.975,8} = 2.31.
         let ramp: Vec<f64> = (0..10)
             .map(|i| 1.0 + i as f64 + if i % 2 == 0 { 0.1 } else { -0.1 })
             .collect();
         let d = window_drift(&ramp, 10).unwrap();
         assert!(
-            (d.change - 9.0).abs() < 0.2 && d.t_statistic > 20.0 && !d.steady,
+            (d.change - 9.0 * (1.0 - 0.5 / 82.5)).abs() < 1e-12
+                && d.t_statistic > 20.0
+                && !d.steady,
             "{d:?}"
         );
         // Palindromic block means have slope exactly 0: steady.
