@@ -126,7 +126,7 @@ fn repose_presets_keep_the_values_of_the_rust_constructors() {
     );
     assert_eq!(
         ReposePreset::reference(),
-        repose_expected("reference", 1.5, TimeStepRule::StabilityFraction(0.5), 8)
+        repose_expected("reference", 1.15, TimeStepRule::StabilityFraction(0.5), 8)
     );
     assert_eq!(
         ReposePreset::paper(),
@@ -155,6 +155,7 @@ fn bin(length_m: f64, width_m: f64, bed_height_m: f64, k: f64, g_pa: f64) -> Soi
         bed_height_m,
         coarse_grain_k: k,
         soil_shear_modulus_pa: g_pa,
+        surface_energy_j_m2: 4.0,
         time_step_fraction: 0.25,
         seed: 1,
         settled_ke_per_mass_j_kg: 2e-5,
@@ -492,6 +493,12 @@ fn bad_tools_values_name_the_field_the_value_and_the_range() {
             "soil_shear_modulus_pa",
             "-6e6",
             &["soil_bin.soil_shear_modulus_pa", "-6000000"],
+        ),
+        (
+            "soil_bin",
+            "surface_energy_j_m2",
+            "-4.0",
+            &["soil_bin.surface_energy_j_m2", "-4"],
         ),
         (
             "soil_bin",

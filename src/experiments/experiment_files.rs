@@ -562,6 +562,7 @@ struct SoilBinSection {
     bed_height_m: f64,
     coarse_grain_k: f64,
     soil_shear_modulus_pa: f64,
+    surface_energy_j_m2: f64,
     time_step_fraction: f64,
     settled_ke_per_mass_j_kg: f64,
     min_settle_s: f64,
@@ -617,6 +618,7 @@ fn validate_bin(path: &str, b: &SoilBinSection, seed: u64) -> Result<SoilBinSpec
         ));
     }
     finite_positive(&f("soil_shear_modulus_pa"), b.soil_shear_modulus_pa)?;
+    finite_non_negative(&f("surface_energy_j_m2"), b.surface_energy_j_m2)?;
     in_range(
         &f("time_step_fraction"),
         b.time_step_fraction,
@@ -639,6 +641,7 @@ fn validate_bin(path: &str, b: &SoilBinSection, seed: u64) -> Result<SoilBinSpec
         bed_height_m: b.bed_height_m,
         coarse_grain_k: b.coarse_grain_k,
         soil_shear_modulus_pa: b.soil_shear_modulus_pa,
+        surface_energy_j_m2: b.surface_energy_j_m2,
         time_step_fraction: b.time_step_fraction,
         seed,
         settled_ke_per_mass_j_kg: b.settled_ke_per_mass_j_kg,

@@ -312,7 +312,7 @@ impl ReposePreset {
         embedded_repose(REPOSE_QUICK_TOML).preset
     }
 
-    /// `reference`: k = 1.5 (1.5/3/4.5 mm, 3 148 spheres), step at 0.5 of the stability bound.
+    /// `reference`: k = 1.15 (1.15/2.3/3.45 mm), step at 0.5 of the stability bound.
     /// The parse of `validation/scenarios/experiments/repose_reference.toml`.
     pub fn reference() -> Self {
         embedded_repose(REPOSE_REFERENCE_TOML).preset

@@ -50,6 +50,10 @@ pub struct SoilBinSpec {
     pub coarse_grain_k: f64,
     /// Particle shear modulus (Pa): Table 9's 20 MPa, or softer at quick scale (documented).
     pub soil_shear_modulus_pa: f64,
+    /// JKR surface energy γ of soil–soil and soil–steel contacts before coarse graining
+    /// (J/m²): Table 9's 4 J/m² ([`TABLE9_SURFACE_ENERGY_J_M2`]); other values are the
+    /// cohesion investigation of `docs/tools-in-soil.md` §7.4.
+    pub surface_energy_j_m2: f64,
     /// Time step as a fraction of the Rayleigh time of the smallest particle.
     pub time_step_fraction: f64,
     /// Seed of the factory fill.
@@ -75,7 +79,7 @@ pub struct SoilModel {
 }
 
 impl SoilBinSpec {
-    /// Table 9 materials with coarse graining (γ × k under the fixed-apparatus rule) and the
+    /// Table 9 materials (surface energy `surface_energy_j_m2`) with coarse graining (γ × k under the fixed-apparatus rule) and the
     /// time step `time_step_fraction` × T_R(r_min).
     pub fn soil_model(&self) -> Result<SoilModel> {
         let soil = Material::new(self.soil_shear_modulus_pa, 0.4, 2100.0)?;
@@ -89,8 +93,8 @@ impl SoilBinSpec {
                 .fold(f64::INFINITY, f64::min);
         let params = CoarseGrainParams {
             distribution: base,
-            surface_energy_pp_j_m2: TABLE9_SURFACE_ENERGY_J_M2,
-            surface_energy_pw_j_m2: TABLE9_SURFACE_ENERGY_J_M2,
+            surface_energy_pp_j_m2: self.surface_energy_j_m2,
+            surface_energy_pw_j_m2: self.surface_energy_j_m2,
             particle_shear_modulus_pa: self.soil_shear_modulus_pa,
             rolling_friction_pp: 0.462,
             rolling_friction_pw: 0.5,
