@@ -808,8 +808,17 @@ impl World {
                 let dist = dist2.sqrt();
                 let overlap = ri + p.radius[j] - dist;
                 if overlap > overlap_limit * ri.min(p.radius[j]) {
+                    let xj = p.position[j];
                     return Err(overlap_error(
-                        p.id[i], p.id[j], "particle", overlap, self.steps,
+                        overlap,
+                        ri.min(p.radius[j]),
+                        overlap_limit,
+                        (p.id[i], &xi, ri),
+                        &format!(
+                            "particle {} (centre ({:e}, {:e}, {:e}) m, radius {:e} m)",
+                            p.id[j], xj.x, xj.y, xj.z, p.radius[j]
+                        ),
+                        self.steps,
                     ));
                 }
                 if c == NO_CONTACT {
@@ -923,7 +932,12 @@ impl World {
                     }
                     if s.overlap > overlap_limit * ri {
                         return Err(overlap_error(
-                            p.id[i], w as u32, "wall", s.overlap, self.steps,
+                            s.overlap,
+                            ri,
+                            overlap_limit,
+                            (p.id[i], &xi, ri),
+                            &format!("wall {w}"),
+                            self.steps,
                         ));
                     }
                     let n = s.normal;
@@ -1181,11 +1195,28 @@ fn inherited_wall_contact(
         .map(|c| c.contact)
 }
 
-fn overlap_error(id: u32, other: u32, kind: &str, overlap: f64, steps: u64) -> SandfishError {
+/// The overlap guard's error: the overlap, its fraction of the radius it is limited by, the
+/// step, and where: each particle's id, centre and radius (and the wall's index), so that a
+/// reader can find the pinch in the run's VTK output.
+fn overlap_error(
+    overlap: f64,
+    limit_radius: f64,
+    limit_fraction: f64,
+    particle: (u32, &Vector3<f64>, f64),
+    other: &str,
+    steps: u64,
+) -> SandfishError {
+    let (id, x, r) = particle;
     SandfishError::Simulation {
         message: format!(
-            "overlap {overlap:e} m between particle {id} and {kind} {other} at step {} exceeds \
-             the allowed fraction of the radius (time step too large or velocities too high?)",
+            "overlap {overlap:e} m ({:.3} of the radius {limit_radius:e} m; limit {limit_fraction}) \
+             between particle {id} (centre ({:e}, {:e}, {:e}) m, radius {r:e} m) and {other} at \
+             step {}: the contact is outside the model's range (time step too large, velocities \
+             too high, or a grain pinched by a prescribed motion)",
+            overlap / limit_radius,
+            x.x,
+            x.y,
+            x.z,
             steps + 1
         ),
     }

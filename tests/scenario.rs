@@ -474,7 +474,9 @@ fn runaway_overlap_stops_with_particle_step_and_overlap() {
             "particle 0",
             "wall 0",
             "at step",
-            "fraction of the radius",
+            "of the radius",
+            "limit",
+            "centre (",
         ],
     );
 }
