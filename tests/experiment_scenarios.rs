@@ -189,10 +189,12 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.4,
-            swing_bin: bin(0.2, 0.09, 0.03, 3.0, 20e6),
+            // Swing bin 250 × 150 mm, 0.45 s (four periods): session 4, after force chains to
+            // the 90 mm bin's side walls stopped two seeds of three (docs/tools-in-soil.md §7.4).
+            swing_bin: bin(0.25, 0.15, 0.03, 3.0, 20e6),
             body_depth_m: 0.008,
             wave_speed_m_s: 0.48,
-            swing_duration_s: 0.25,
+            swing_duration_s: 0.45,
             swing_analysis_start_s: 0.05,
             swing_slip: 0.5,
             swing_ramp_s: 0.05,

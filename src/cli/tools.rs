@@ -54,7 +54,9 @@ pub fn run(args: ToolsArgs) -> Result<()> {
     }
     opts.serrated = args.serrated.chars().collect();
     opts.larger_bin = !args.no_larger_bin;
-    opts.swing = !args.no_swing;
+    if args.no_swing {
+        opts.swing_seeds.clear();
+    }
     opts.vtk = args.vtk_dir.map(|d| (d, args.vtk_interval));
     let started = std::time::Instant::now();
     let study = run_with_progress(&opts)?;

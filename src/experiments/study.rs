@@ -4,7 +4,7 @@
 
 use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilModel, settle_bed};
-use super::swing::{SwingResult, run_swing};
+use super::swing::{SwingEnsemble, run_swing, seed_mean};
 use super::tool_run::VtkOutput;
 use super::wedge::{WedgeOutputs, WedgeRun, WedgeTool, run_wedge, serrated_tool, smooth_wedge};
 use crate::analysis::window_stats::{FactorialEffect, MeanInterval, blocked_factorial, t_interval};
@@ -21,7 +21,9 @@ pub struct StudyOptions {
     /// Serrated wedges to run (letters a–h).
     pub serrated: Vec<char>,
     pub larger_bin: bool,
-    pub swing: bool,
+    /// Packing seeds of the swing runs (empty: no swing); the full study runs it at every
+    /// preset seed, concurrently, each run serial (docs/tools-in-soil.md §7.4).
+    pub swing_seeds: Vec<u64>,
     /// VTK snapshots of the 40° wedge, first seed, and of the swing, into this folder.
     pub vtk: Option<(PathBuf, f64)>,
 }
@@ -60,8 +62,9 @@ pub struct ToolStudy {
     pub factorial: Option<std::result::Result<Vec<FactorialEffect>, String>>,
     /// 40° wedge, first seed, in the larger bin, or the guard error that stopped it.
     pub larger_bin: Option<std::result::Result<(WedgeRun, SettledBed), String>>,
-    /// The swing, or the error that stopped it (kept so that the wedge results survive).
-    pub swing: Option<std::result::Result<(SwingResult, SettledBed), String>>,
+    /// The swing at `swing_seeds` (a guard stop is kept per seed, so that the other results
+    /// survive) and their seed mean.
+    pub swing: Option<SwingEnsemble>,
 }
 
 fn summarise(
@@ -264,24 +267,65 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
     } else {
         None
     };
-    let swing = if opts.swing {
-        let spec = super::soil_bin::SoilBinSpec {
-            seed: preset.seeds[0],
-            ..preset.swing_bin.clone()
-        };
-        let swing_model = spec.soil_model()?;
-        let bed = settle_bed(&spec, &mut |t, tmax| progress("settle swing bin", t / tmax))?;
-        let vtk = opts.vtk.as_ref().map(|(dir, interval)| VtkOutput {
-            dir: dir.clone(),
-            prefix: "swing".into(),
-            interval_s: *interval,
-        });
-        let result = run_swing(preset, &bed, &swing_model, vtk, &mut |t, tmax| {
-            progress("swinging body", t / tmax)
-        });
-        Some(result.map(|r| (r, bed)).map_err(|e| e.to_string()))
-    } else {
+    let swing = if opts.swing_seeds.is_empty() {
         None
+    } else {
+        progress("swinging body (seeds concurrently)", 0.0);
+        // Independent simulations, one thread each; every run is serial and deterministic, and
+        // the results are collected in seed order, so the outcome does not depend on the
+        // scheduling.
+        let outcomes: Vec<Result<(u64, std::result::Result<_, String>)>> =
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = opts
+                    .swing_seeds
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &seed)| {
+                        scope.spawn(move || -> Result<(u64, std::result::Result<_, String>)> {
+                            let spec = super::soil_bin::SoilBinSpec {
+                                seed,
+                                ..preset.swing_bin.clone()
+                            };
+                            let swing_model = spec.soil_model()?;
+                            let bed = settle_bed(&spec, &mut |_, _| {})?;
+                            let vtk =
+                                opts.vtk.as_ref().filter(|_| i == 0).map(|(dir, interval)| {
+                                    VtkOutput {
+                                        dir: dir.clone(),
+                                        prefix: "swing".into(),
+                                        interval_s: *interval,
+                                    }
+                                });
+                            match run_swing(preset, &bed, &swing_model, vtk, &mut |_, _| {}) {
+                                Ok(run) => Ok((seed, Ok((run, bed)))),
+                                Err(SandfishError::Simulation { message }) => {
+                                    Ok((seed, Err(message)))
+                                }
+                                Err(e) => Err(e),
+                            }
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("a swing thread panicked"))
+                    .collect()
+            });
+        let mut ensemble = SwingEnsemble {
+            runs: Vec::new(),
+            failed: Vec::new(),
+            mean: None,
+        };
+        for outcome in outcomes {
+            match outcome? {
+                (seed, Ok((run, bed))) => ensemble.runs.push((seed, run, bed)),
+                (seed, Err(message)) => ensemble.failed.push((seed, message)),
+            }
+        }
+        progress("swinging body (seeds concurrently)", 1.0);
+        let completed: Vec<_> = ensemble.runs.iter().map(|(_, r, _)| r).collect();
+        ensemble.mean = seed_mean(&completed);
+        Some(ensemble)
     };
     Ok(ToolStudy {
         preset: preset.clone(),

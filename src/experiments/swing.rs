@@ -9,6 +9,7 @@ use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilModel};
 use super::tool_run::{ToolRunSpec, VtkOutput, run_tool};
 use crate::Result;
+use crate::calibration::anova::f_upper_tail;
 use crate::geometry::motion::{Motion, TravellingWave};
 use crate::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
 
@@ -47,6 +48,13 @@ pub struct FlankFit {
     pub amplitude_pa: f64,
     pub phase_rad: f64,
     pub r_squared: f64,
+    /// Significance of the v/λ sinusoid against a constant: P(F > f) for
+    /// F = (R²/2) / ((1 − R²)/(n_eff − 3)) on (2, n_eff − 3) degrees of freedom, with the
+    /// bins discounted for the lag-1 autocorrelation ρ₁ of the residuals,
+    /// n_eff = n (1 − ρ₁)/(1 + ρ₁) (ρ₁ < 0 counted as 0). NaN if n_eff ≤ 3.
+    pub p_value: f64,
+    /// The effective number of bins n_eff of that test.
+    pub effective_bins: f64,
     /// Mean contact-area fraction over the analysis interval.
     pub mean_contact_fraction: f64,
 }
@@ -77,6 +85,24 @@ pub fn bin_means(t: &[f64], y: &[f64], t0: f64, width: f64) -> (Vec<f64>, Vec<f6
         m.push(sum / n as f64);
     }
     (tc, m)
+}
+
+/// Lag-1 autocorrelation of the residuals of a + b cos ωt + c sin ωt at `frequency_hz`
+/// (Σ eᵢ eᵢ₊₁ / Σ eᵢ²; 0 for a zero residual).
+pub fn residual_lag1_autocorrelation(t: &[f64], y: &[f64], frequency_hz: f64) -> f64 {
+    let (a, b, c, _) = fit_sinusoid(t, y, frequency_hz);
+    let w = 2.0 * std::f64::consts::PI * frequency_hz;
+    let e: Vec<f64> = t
+        .iter()
+        .zip(y)
+        .map(|(&ti, &yi)| yi - (a + b * (w * ti).cos() + c * (w * ti).sin()))
+        .collect();
+    let ss: f64 = e.iter().map(|v| v * v).sum();
+    if ss > 0.0 {
+        e.windows(2).map(|p| p[0] * p[1]).sum::<f64>() / ss
+    } else {
+        0.0
+    }
 }
 
 /// Least-squares fit of a + b cos ωt + c sin ωt; returns (a, b, c, R²).
@@ -118,14 +144,38 @@ pub fn analyse_flank(t: &[f64], y: &[f64], contact: &[f64], f0: f64) -> FlankFit
         }
     }
     let (a, b, c, r2) = fit_sinusoid(t, y, f0);
+    let rho = residual_lag1_autocorrelation(t, y, f0).max(0.0);
+    let n_eff = t.len() as f64 * (1.0 - rho) / (1.0 + rho);
+    let p_value = if n_eff > 3.0 && r2 < 1.0 {
+        let f = (r2 / 2.0) / ((1.0 - r2) / (n_eff - 3.0));
+        f_upper_tail(f.max(0.0), 2.0, n_eff - 3.0).unwrap_or(f64::NAN)
+    } else if r2 >= 1.0 {
+        0.0
+    } else {
+        f64::NAN
+    };
     FlankFit {
         dominant_frequency_hz: best.0,
         mean_pa: a,
         amplitude_pa: (b * b + c * c).sqrt(),
         phase_rad: (-c).atan2(b),
         r_squared: r2,
+        p_value,
+        effective_bins: n_eff,
         mean_contact_fraction: contact.iter().sum::<f64>() / contact.len().max(1) as f64,
     }
+}
+
+/// Phase of the right flank minus the left (degrees), wrapped to (−180°, 180°].
+pub fn phase_difference_deg(left: &FlankFit, right: &FlankFit) -> f64 {
+    let mut dphi = (right.phase_rad - left.phase_rad).to_degrees();
+    while dphi > 180.0 {
+        dphi -= 360.0;
+    }
+    while dphi <= -180.0 {
+        dphi += 360.0;
+    }
+    dphi
 }
 
 /// The body parameters at the preset's scale.
@@ -234,13 +284,7 @@ pub fn run_swing(
         .zip(ylb.iter().zip(&yrb))
         .map(|(&t, (&l, &r))| (t, l, r))
         .collect();
-    let mut dphi = (right_fit.phase_rad - left_fit.phase_rad).to_degrees();
-    while dphi > 180.0 {
-        dphi -= 360.0;
-    }
-    while dphi <= -180.0 {
-        dphi += 360.0;
-    }
+    let dphi = phase_difference_deg(&left_fit, &right_fit);
     Ok(SwingResult {
         wave_frequency_hz: f0,
         samples,
@@ -254,9 +298,212 @@ pub fn run_swing(
     })
 }
 
+/// The swing at several packing seeds: each seed's run (or the guard error that stopped it)
+/// and the analysis of the seed mean of the completed runs' flank pressures.
+#[derive(Debug, Clone)]
+pub struct SwingEnsemble {
+    /// Completed runs in seed order, with the bed each ran in.
+    pub runs: Vec<(u64, SwingResult, SettledBed)>,
+    /// Seeds stopped by the overlap guard, with the error.
+    pub failed: Vec<(u64, String)>,
+    /// The seed mean; None if no run completed.
+    pub mean: Option<SwingMean>,
+}
+
+/// Phase-locked mean over seeds: the body's motion is the same in every bed, so the mean of
+/// the binned series at equal times estimates the expected flank pressure, with the grain
+/// noise of one packing reduced by √(seeds).
+#[derive(Debug, Clone)]
+pub struct SwingMean {
+    pub wave_frequency_hz: f64,
+    /// Seeds averaged.
+    pub seeds: usize,
+    /// Bin centre (s), mean left and right pressure (Pa).
+    pub binned: Vec<(f64, f64, f64)>,
+    pub left: FlankFit,
+    pub right: FlankFit,
+    /// Right − left at v/λ (degrees, in (−180, 180]).
+    pub phase_difference_deg: f64,
+}
+
+/// Largest p-value of the v/λ sinusoid on each flank that counts as a periodic component.
+pub const SIGNIFICANCE_LEVEL: f64 = 0.01;
+/// Largest departure of the phase difference from 180° that counts as anti-phase (degrees):
+/// the head's asymmetry and the grain noise shift it.
+pub const ANTI_PHASE_TOLERANCE_DEG: f64 = 45.0;
+
+/// Figure 8's three claims, tested on the seed mean.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Figure8Verdict {
+    /// On both flanks the best-fitting frequency is within the frequency resolution 1/T of the
+    /// analysed interval T of v/λ (two frequencies closer than 1/T are not separable).
+    pub frequency_matches: bool,
+    /// On both flanks the v/λ sinusoid is significant at [`SIGNIFICANCE_LEVEL`].
+    pub significant: bool,
+    /// The phase difference is within [`ANTI_PHASE_TOLERANCE_DEG`] of 180°.
+    pub anti_phase: bool,
+}
+
+impl Figure8Verdict {
+    pub fn reproduced(&self) -> bool {
+        self.frequency_matches && self.significant && self.anti_phase
+    }
+}
+
+impl SwingMean {
+    /// Length of the analysed interval in wave periods.
+    pub fn analysed_periods(&self) -> f64 {
+        self.binned.len() as f64 / BINS_PER_PERIOD
+    }
+
+    pub fn verdict(&self) -> Figure8Verdict {
+        let resolution = 1.0 / self.analysed_periods();
+        let f0 = self.wave_frequency_hz;
+        let flanks = [&self.left, &self.right];
+        Figure8Verdict {
+            frequency_matches: flanks
+                .iter()
+                .all(|f| (f.dominant_frequency_hz / f0 - 1.0).abs() <= resolution),
+            significant: flanks.iter().all(|f| f.p_value < SIGNIFICANCE_LEVEL),
+            anti_phase: (self.phase_difference_deg.abs() - 180.0).abs() < ANTI_PHASE_TOLERANCE_DEG,
+        }
+    }
+}
+
+/// The seed mean of completed swing runs (same preset, so the same bin times); the series are
+/// cut to the shortest. None for no runs.
+pub fn seed_mean(runs: &[&SwingResult]) -> Option<SwingMean> {
+    let first = runs.first()?;
+    let n = runs.iter().map(|r| r.binned.len()).min()?;
+    let k = runs.len() as f64;
+    let binned: Vec<(f64, f64, f64)> = (0..n)
+        .map(|i| {
+            let (l, r) = runs.iter().fold((0.0, 0.0), |acc, run| {
+                (acc.0 + run.binned[i].1, acc.1 + run.binned[i].2)
+            });
+            (first.binned[i].0, l / k, r / k)
+        })
+        .collect();
+    let t: Vec<f64> = binned.iter().map(|b| b.0).collect();
+    let yl: Vec<f64> = binned.iter().map(|b| b.1).collect();
+    let yr: Vec<f64> = binned.iter().map(|b| b.2).collect();
+    let cl: Vec<f64> = runs.iter().map(|r| r.left.mean_contact_fraction).collect();
+    let cr: Vec<f64> = runs.iter().map(|r| r.right.mean_contact_fraction).collect();
+    let f0 = first.wave_frequency_hz;
+    let left = analyse_flank(&t, &yl, &cl, f0);
+    let right = analyse_flank(&t, &yr, &cr, f0);
+    Some(SwingMean {
+        wave_frequency_hz: f0,
+        seeds: runs.len(),
+        binned,
+        phase_difference_deg: phase_difference_deg(&left, &right),
+        left,
+        right,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A run whose binned series is `left(t)`, `right(t)` on four periods of 16 bins at 10 Hz.
+    fn run_of(left: impl Fn(f64) -> f64, right: impl Fn(f64) -> f64) -> SwingResult {
+        let f0 = 10.0;
+        let binned: Vec<(f64, f64, f64)> = (0..64)
+            .map(|i| {
+                let t = 0.05 + (f64::from(i) + 0.5) / (16.0 * f0);
+                (t, left(t), right(t))
+            })
+            .collect();
+        let t: Vec<f64> = binned.iter().map(|b| b.0).collect();
+        let l: Vec<f64> = binned.iter().map(|b| b.1).collect();
+        let r: Vec<f64> = binned.iter().map(|b| b.2).collect();
+        let (left, right) = (
+            analyse_flank(&t, &l, &[0.1], f0),
+            analyse_flank(&t, &r, &[0.2], f0),
+        );
+        SwingResult {
+            wave_frequency_hz: f0,
+            samples: Vec::new(),
+            binned,
+            contact_fraction: Vec::new(),
+            phase_difference_deg: phase_difference_deg(&left, &right),
+            left,
+            right,
+            grains: 0,
+            steps: 0,
+        }
+    }
+
+    /// Grain-like noise: a fixed pseudo-random sequence in (−1, 1) of a bin's centre time.
+    fn noise(t: f64) -> f64 {
+        let x = (t * 1.0e4).round() * 12.9898;
+        let v = (x.sin() * 43_758.545_3).fract();
+        2.0 * v.abs() - 1.0
+    }
+
+    #[test]
+    fn seed_mean_cancels_noise_of_opposite_sign_and_passes_figure8() {
+        let w = 2.0 * std::f64::consts::PI * 10.0;
+        let s = |t: f64| 5.0 + 3.0 * (w * t).cos();
+        // Seed A carries +noise, seed B −noise (5 × the signal): the mean is the sinusoid.
+        let a = run_of(
+            |t| s(t) + 15.0 * noise(t),
+            |t| 10.0 - s(t) + 15.0 * noise(t),
+        );
+        let b = run_of(
+            |t| s(t) - 15.0 * noise(t),
+            |t| 10.0 - s(t) - 15.0 * noise(t),
+        );
+        assert!(a.left.p_value > SIGNIFICANCE_LEVEL, "p {}", a.left.p_value);
+        let m = seed_mean(&[&a, &b]).unwrap();
+        assert_eq!(m.seeds, 2);
+        assert_eq!(m.analysed_periods(), 4.0);
+        // The mean is exact to round-off: R² = 1, p = 0, amplitude 3, phases 0 and 180°.
+        assert!((m.left.r_squared - 1.0).abs() < 1e-12);
+        assert!(m.left.p_value < 1e-12 && m.right.p_value < 1e-12);
+        assert!((m.left.amplitude_pa - 3.0).abs() < 1e-9);
+        assert!((m.phase_difference_deg.abs() - 180.0).abs() < 1e-6);
+        assert!((m.left.mean_contact_fraction - 0.1).abs() < 1e-15);
+        assert!(m.verdict().reproduced(), "{:?}", m.verdict());
+    }
+
+    #[test]
+    fn figure8_verdict_rejects_in_phase_flanks_and_another_frequency() {
+        let w = 2.0 * std::f64::consts::PI * 10.0;
+        let in_phase = run_of(|t| (w * t).cos(), |t| (w * t).cos());
+        let v = seed_mean(&[&in_phase]).unwrap().verdict();
+        assert!(
+            v.frequency_matches && v.significant && !v.anti_phase,
+            "{v:?}"
+        );
+        // At 2 v/λ the v/λ sinusoid explains nothing (orthogonal over whole periods) and the
+        // scan finds 2 f0, outside the resolution 1/T = f0/4.
+        let double = run_of(|t| (2.0 * w * t).cos(), |t| -(2.0 * w * t).cos());
+        let v = seed_mean(&[&double]).unwrap().verdict();
+        assert!(!v.frequency_matches && !v.significant, "{v:?}");
+    }
+
+    #[test]
+    fn effective_bins_discount_correlated_residuals() {
+        let w = 2.0 * std::f64::consts::PI * 10.0;
+        // A slow drift is a residual correlated from bin to bin: ρ₁ close to 1, few effective
+        // bins; alternating residuals (ρ₁ < 0) count as independent (n_eff = n).
+        let drift = run_of(|t| (w * t).cos() + 40.0 * t, |t| (w * t).cos());
+        assert!(
+            drift.left.effective_bins < 10.0,
+            "{}",
+            drift.left.effective_bins
+        );
+        let alternating = run_of(
+            |t| {
+                let i = ((t - 0.05) * 160.0).floor() as i64;
+                (w * t).cos() + if i % 2 == 0 { 0.5 } else { -0.5 }
+            },
+            |t| (w * t).cos(),
+        );
+        assert_eq!(alternating.left.effective_bins, 64.0);
+    }
 
     #[test]
     fn sinusoid_fit_recovers_frequency_amplitude_and_phase() {

@@ -14,13 +14,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 
 /// The full study at `preset` with every angle, all eight serrated wedges, the larger-bin check
-/// and the swing.
+/// and the swing at every seed.
 pub fn full_options(preset: ToolPreset) -> StudyOptions {
     StudyOptions {
         angles_deg: preset.sweep_angles_deg.clone(),
         serrated: "abcdefgh".chars().collect(),
         larger_bin: true,
-        swing: true,
+        swing_seeds: preset.seeds.clone(),
         vtk: None,
         preset,
     }
@@ -593,101 +593,180 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
         }
     }
 
-    if let Some(Err(e)) = &study.swing {
-        let _ = writeln!(
-            md,
-            "### Swinging sandfish body (Figure 8)\n\nThe swing run stopped: {e}. Verdict: not \
-             reproduced at this scale.\n"
-        );
-    }
-    if let Some(Ok((sw, bed))) = &study.swing {
-        let _ = writeln!(
-            md,
-            "### Swinging sandfish body (Figure 8)\n\nBody at {} × the generated size (A/λ = {}), \
-             swimming by eq. (1): wave speed {} m/s (v/λ = {:.3} Hz), advance (1 − {}) × v, amplitude \
-             ramped in over {} s; {} mm deep in a {:.0} × {:.0} mm bed of {} grains. Lateral pressure \
-             on the left and right flanks of the front λ/4 (head cheeks and neck), sampled every 4 \
-             steps, fitted as means over 1/16-period bins from {} s (docs/tools-in-soil.md §7).\n",
-            p.body_scale,
-            p.swing_amplitude_wavelength_ratio,
-            p.wave_speed_m_s,
-            sw.wave_frequency_hz,
-            p.swing_slip,
-            p.swing_ramp_s,
-            p.body_depth_m * 1e3,
-            bed.length_m * 1e3,
-            bed.width_m * 1e3,
-            sw.grains,
-            p.swing_analysis_start_s
-        );
-        let row = |name: &str, f: &crate::experiments::swing::FlankFit| {
-            vec![
-                name.to_string(),
-                format!("{:.3}", f.dominant_frequency_hz),
-                format!("{:.1}", f.mean_pa),
-                format!("{:.1}", f.amplitude_pa),
-                format!("{:.2}", f.r_squared),
-                format!("{:.3}", f.mean_contact_fraction),
-            ]
-        };
-        md.push_str(&markdown_table(
-            &[
-                "flank",
-                "best-fit frequency (Hz)",
-                "mean (Pa)",
-                "amplitude at v/λ (Pa)",
-                "R² at v/λ",
-                "contact-area fraction",
-            ],
-            &[row("left (−y)", &sw.left), row("right (+y)", &sw.right)],
-        ));
-        let anti = (sw.phase_difference_deg.abs() - 180.0).abs() < 45.0;
-        // Periodic: on both flanks the best-fitting frequency within 20 % of v/λ and the v/λ
-        // sinusoid explaining more than half of the binned variance.
-        let periodic = [&sw.left, &sw.right].iter().all(|f| {
-            (f.dominant_frequency_hz / sw.wave_frequency_hz - 1.0).abs() < 0.2 && f.r_squared > 0.5
-        });
-        let _ = writeln!(
-            md,
-            "\nPhase right − left at v/λ: {:.1}° ({}). Verdict: {}.\n",
-            sw.phase_difference_deg,
-            if anti {
-                "anti-phase within 45°"
-            } else {
-                "not anti-phase"
-            },
-            if anti && periodic {
-                "periodic at v/λ and in anti-phase, as Figure 8 shows"
-            } else {
-                "not a measurable periodic anti-phase (Figure 8) at this scale"
-            }
-        );
-        let left: Vec<(f64, f64)> = sw.binned.iter().map(|s| (s.0, s.1)).collect();
-        let right: Vec<(f64, f64)> = sw.binned.iter().map(|s| (s.0, s.2)).collect();
-        let plot = LinePlot::new(
-            "Sandfish body: lateral pressure on the front flanks (1/16-period means)",
-            "time (s)",
-            "pressure (Pa)",
-        )
-        .with_series(Series::new("left flank", left, SeriesStyle::Line))
-        .with_series(Series::new("right flank", right, SeriesStyle::Line));
-        files.push(("swing_flanks.svg".into(), plot.to_svg()));
-        files.push((
-            "swing_flanks.csv".into(),
-            csv(
-                "time_s,left_pressure_pa,right_pressure_pa,left_contact_fraction,right_contact_fraction",
-                &sw.samples
-                    .iter()
-                    .zip(&sw.contact_fraction)
-                    .map(|(s, c)| vec![s.0.to_string(), s.1.to_string(), s.2.to_string(), c.0.to_string(), c.1.to_string()])
-                    .collect::<Vec<_>>(),
-            ),
-        ));
-        md.push_str("Plot: `swing_flanks.svg`.\n");
+    if let Some(ens) = &study.swing {
+        swing_markdown(&mut md, &mut files, p, ens);
     }
     Ok(Section {
         title: "Tools in soil: wedges, serrated wedges, swinging body".into(),
         markdown: md,
         files,
     })
+}
+
+/// The swing subsection: per-seed fits, the seed mean, Figure 8's verdict on the mean, the
+/// plot of the mean and the CSVs (every sample of every seed; the binned mean).
+fn swing_markdown(
+    md: &mut String,
+    files: &mut Vec<(String, String)>,
+    p: &ToolPreset,
+    ens: &crate::experiments::swing::SwingEnsemble,
+) {
+    use crate::experiments::swing::{ANTI_PHASE_TOLERANCE_DEG, FlankFit, SIGNIFICANCE_LEVEL};
+    md.push_str("### Swinging sandfish body (Figure 8)\n\n");
+    let Some(mean) = &ens.mean else {
+        let why: Vec<String> = ens
+            .failed
+            .iter()
+            .map(|(seed, e)| format!("seed {seed}: {e}"))
+            .collect();
+        let _ = writeln!(
+            md,
+            "Every swing run stopped ({}). Verdict: not reproduced at this scale.\n",
+            why.join("; ")
+        );
+        return;
+    };
+    let (_, first, bed) = &ens.runs[0];
+    let _ = writeln!(
+        md,
+        "Body at {} × the generated size (A/λ = {}), swimming by eq. (1): wave speed {} m/s \
+         (v/λ = {:.3} Hz), advance (1 − {}) × v, amplitude ramped in over {} s; {} mm deep in a \
+         {:.0} × {:.0} mm bed of {} grains, at packing seeds {}. Lateral pressure on the left and \
+         right flanks of the front λ/4 (head cheeks and neck), sampled every 4 steps, as means \
+         over 1/16-period bins from {} s ({:.1} periods); each seed is fitted, and so is the seed \
+         mean of the binned series, which the verdict uses (docs/tools-in-soil.md §7).\n",
+        p.body_scale,
+        p.swing_amplitude_wavelength_ratio,
+        p.wave_speed_m_s,
+        first.wave_frequency_hz,
+        p.swing_slip,
+        p.swing_ramp_s,
+        p.body_depth_m * 1e3,
+        bed.length_m * 1e3,
+        bed.width_m * 1e3,
+        first.grains,
+        ens.runs
+            .iter()
+            .map(|(s, _, _)| s.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        p.swing_analysis_start_s,
+        mean.analysed_periods(),
+    );
+    let row = |who: &str, name: &str, f: &FlankFit| {
+        vec![
+            who.to_string(),
+            name.to_string(),
+            format!("{:.2}", f.dominant_frequency_hz),
+            format!("{:.0}", f.mean_pa),
+            format!("{:.0}", f.amplitude_pa),
+            format!("{:.0}", f.phase_rad.to_degrees()),
+            format!("{:.2}", f.r_squared),
+            format!("{:.1e} ({:.0})", f.p_value, f.effective_bins),
+            format!("{:.3}", f.mean_contact_fraction),
+        ]
+    };
+    let mut rows = Vec::new();
+    for (seed, run, _) in &ens.runs {
+        rows.push(row(&seed.to_string(), "left (−y)", &run.left));
+        rows.push(row(&seed.to_string(), "right (+y)", &run.right));
+    }
+    let label = format!("mean of {}", mean.seeds);
+    rows.push(row(&label, "left (−y)", &mean.left));
+    rows.push(row(&label, "right (+y)", &mean.right));
+    md.push_str(&markdown_table(
+        &[
+            "seed",
+            "flank",
+            "best-fit frequency (Hz)",
+            "mean (Pa)",
+            "amplitude at v/λ (Pa)",
+            "phase at v/λ (°)",
+            "R² at v/λ",
+            "p of the v/λ sinusoid (n_eff bins)",
+            "contact-area fraction",
+        ],
+        &rows,
+    ));
+    for (seed, e) in &ens.failed {
+        let _ = writeln!(md, "\nSeed {seed} stopped: {e}.");
+    }
+    let per_seed: Vec<String> = ens
+        .runs
+        .iter()
+        .map(|(seed, r, _)| format!("{:.0}° (seed {seed})", r.phase_difference_deg))
+        .collect();
+    let v = mean.verdict();
+    let yes_no = |b: bool| if b { "yes" } else { "no" };
+    let _ = writeln!(
+        md,
+        "\nPhase right − left at v/λ: {:.1}° for the seed mean; {}.\n\n\
+         Figure 8 on the seed mean: best-fit frequency within 1/T = {:.2} Hz of v/λ on both \
+         flanks: **{}**; v/λ sinusoid significant (p < {SIGNIFICANCE_LEVEL}) on both flanks: \
+         **{}**; anti-phase within {ANTI_PHASE_TOLERANCE_DEG}°: **{}**. Verdict: {}.\n",
+        mean.phase_difference_deg,
+        per_seed.join(", "),
+        mean.wave_frequency_hz / mean.analysed_periods(),
+        yes_no(v.frequency_matches),
+        yes_no(v.significant),
+        yes_no(v.anti_phase),
+        if v.reproduced() && ens.failed.is_empty() {
+            "periodic at v/λ and in anti-phase, as Figure 8 shows".to_string()
+        } else if v.reproduced() {
+            format!(
+                "periodic at v/λ and in anti-phase on the {} seeds that completed",
+                mean.seeds
+            )
+        } else {
+            "not reproduced as a periodic anti-phase at this scale".to_string()
+        }
+    );
+    let left: Vec<(f64, f64)> = mean.binned.iter().map(|s| (s.0, s.1)).collect();
+    let right: Vec<(f64, f64)> = mean.binned.iter().map(|s| (s.0, s.2)).collect();
+    let plot = LinePlot::new(
+        format!(
+            "Sandfish body: lateral pressure on the front flanks (1/16-period means, mean of {} seeds)",
+            mean.seeds
+        ),
+        "time (s)",
+        "pressure (Pa)",
+    )
+    .with_series(Series::new("left flank", left, SeriesStyle::Line))
+    .with_series(Series::new("right flank", right, SeriesStyle::Line));
+    files.push(("swing_flanks.svg".into(), plot.to_svg()));
+    let mut sample_rows = Vec::new();
+    for (seed, run, _) in &ens.runs {
+        for (s, c) in run.samples.iter().zip(&run.contact_fraction) {
+            sample_rows.push(vec![
+                seed.to_string(),
+                s.0.to_string(),
+                s.1.to_string(),
+                s.2.to_string(),
+                c.0.to_string(),
+                c.1.to_string(),
+            ]);
+        }
+    }
+    files.push((
+        "swing_flanks.csv".into(),
+        csv(
+            "seed,time_s,left_pressure_pa,right_pressure_pa,left_contact_fraction,right_contact_fraction",
+            &sample_rows,
+        ),
+    ));
+    files.push((
+        "swing_flanks_seed_mean.csv".into(),
+        csv(
+            "bin_centre_s,left_pressure_pa,right_pressure_pa",
+            &mean
+                .binned
+                .iter()
+                .map(|b| vec![b.0.to_string(), b.1.to_string(), b.2.to_string()])
+                .collect::<Vec<_>>(),
+        ),
+    ));
+    md.push_str(
+        "Plot: `swing_flanks.svg` (seed mean); samples of every seed: `swing_flanks.csv`; the \
+         binned seed mean: `swing_flanks_seed_mean.csv`.\n",
+    );
 }
