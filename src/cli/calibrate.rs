@@ -100,7 +100,9 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
     let md = format!(
         "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{} --jobs {} \
          --surface-energy-factor {} --friction-reading {}\n\n\
-         Wall time of this invocation: {:.0} s (runs found in {}/runs were not recomputed).\n\n{}",
+         Runs: {} simulations, {:.0} s of wall time summed over their own clocks (recorded in \
+         {}/runs, kept when a finished run is read back); wall time of this invocation: {:.0} s \
+         (finished runs are not recomputed).\n\n{}",
         preset.name,
         args.seeds,
         args.seed_subset,
@@ -110,8 +112,10 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         args.jobs,
         args.surface_energy_factor,
         args.friction_reading,
-        started.elapsed().as_secs_f64(),
+        outcome.records.len(),
+        outcome.records.iter().map(|r| r.wall_s).sum::<f64>(),
         args.out.display(),
+        started.elapsed().as_secs_f64(),
         outcome.markdown(&preset)
     );
     write_atomically(
