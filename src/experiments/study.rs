@@ -11,6 +11,7 @@ use crate::analysis::window_stats::{FactorialEffect, MeanInterval, blocked_facto
 use crate::geometry::shapes::serrated::{Arrangement, Density, TailHeight, figure11_variants};
 use crate::{Result, SandfishError};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -270,17 +271,20 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
     let swing = if opts.swing_seeds.is_empty() {
         None
     } else {
-        progress("swinging body (seeds concurrently)", 0.0);
         // Independent simulations, one thread each; every run is serial and deterministic, and
         // the results are collected in seed order, so the outcome does not depend on the
-        // scheduling.
+        // scheduling. Each thread publishes its progress (fraction of its swing, as f64 bits);
+        // this thread reports their mean until all have finished.
+        let fractions: Vec<AtomicU64> =
+            opts.swing_seeds.iter().map(|_| AtomicU64::new(0)).collect();
         let outcomes: Vec<Result<(u64, std::result::Result<_, String>)>> =
             std::thread::scope(|scope| {
                 let handles: Vec<_> = opts
                     .swing_seeds
                     .iter()
+                    .zip(&fractions)
                     .enumerate()
-                    .map(|(i, &seed)| {
+                    .map(|(i, (&seed, fraction))| {
                         scope.spawn(move || -> Result<(u64, std::result::Result<_, String>)> {
                             let spec = super::soil_bin::SoilBinSpec {
                                 seed,
@@ -296,16 +300,33 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                                         interval_s: *interval,
                                     }
                                 });
-                            match run_swing(preset, &bed, &swing_model, vtk, &mut |_, _| {}) {
-                                Ok(run) => Ok((seed, Ok((run, bed)))),
-                                Err(SandfishError::Simulation { message }) => {
-                                    Ok((seed, Err(message)))
-                                }
-                                Err(e) => Err(e),
-                            }
+                            let mut publish = |t: f64, tmax: f64| {
+                                fraction.store((t / tmax).to_bits(), Ordering::Relaxed);
+                            };
+                            let outcome =
+                                match run_swing(preset, &bed, &swing_model, vtk, &mut publish) {
+                                    Ok(run) => Ok((seed, Ok((run, bed)))),
+                                    Err(SandfishError::Simulation { message }) => {
+                                        Ok((seed, Err(message)))
+                                    }
+                                    Err(e) => Err(e),
+                                };
+                            fraction.store(1f64.to_bits(), Ordering::Relaxed);
+                            outcome
                         })
                     })
                     .collect();
+                while !handles.iter().all(|h| h.is_finished()) {
+                    let done: f64 = fractions
+                        .iter()
+                        .map(|f| f64::from_bits(f.load(Ordering::Relaxed)))
+                        .sum();
+                    progress(
+                        &format!("swinging body, {} seeds at once", fractions.len()),
+                        done / fractions.len() as f64,
+                    );
+                    std::thread::sleep(std::time::Duration::from_millis(250));
+                }
                 handles
                     .into_iter()
                     .map(|h| h.join().expect("a swing thread panicked"))
@@ -322,7 +343,6 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                 (seed, Err(message)) => ensemble.failed.push((seed, message)),
             }
         }
-        progress("swinging body (seeds concurrently)", 1.0);
         let completed: Vec<_> = ensemble.runs.iter().map(|(_, r, _)| r).collect();
         ensemble.mean = seed_mean(&completed);
         Some(ensemble)
