@@ -488,7 +488,9 @@ mod tests {
     fn effective_bins_discount_correlated_residuals() {
         let w = 2.0 * std::f64::consts::PI * 10.0;
         // A slow drift is a residual correlated from bin to bin: ρ₁ close to 1, few effective
-        // bins; alternating residuals (ρ₁ < 0) count as independent (n_eff = n).
+        // bins (without the discount n_eff would be n = 64; a residual that is a smooth ramp
+        // has ρ₁ = 1 − O(1/n), so n_eff = O(1), far below the bound 10); alternating residuals
+        // (ρ₁ < 0) count as independent (n_eff = n).
         let drift = run_of(|t| (w * t).cos() + 40.0 * t, |t| (w * t).cos());
         assert!(
             drift.left.effective_bins < 10.0,
