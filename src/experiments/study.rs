@@ -113,6 +113,15 @@ fn interval_over_seeds(values: &[f64]) -> Result<MeanInterval> {
 /// Runs of one tool over the seeds, and the seeds whose run stopped on a simulation error.
 type SeedRuns = (Vec<WedgeRun>, Vec<(u64, String)>);
 
+/// The text of a panic payload (`panic!` with a literal or a formatted message), else a placeholder.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(no message)")
+}
+
 /// Run the study; `progress(stage, fraction)` reports each run's progress.
 pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Result<ToolStudy> {
     let preset = &opts.preset;
@@ -327,9 +336,21 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                     );
                     std::thread::sleep(std::time::Duration::from_millis(250));
                 }
+                // A panic in a run is a defect of sandfish, not a stop of the simulation: it
+                // becomes an error naming the seed instead of unwinding through this thread.
                 handles
                     .into_iter()
-                    .map(|h| h.join().expect("a swing thread panicked"))
+                    .zip(&opts.swing_seeds)
+                    .map(|(h, seed)| {
+                        h.join().unwrap_or_else(|payload| {
+                            Err(SandfishError::Numerical {
+                                message: format!(
+                                    "the swing run at seed {seed} panicked: {}",
+                                    panic_message(payload.as_ref())
+                                ),
+                            })
+                        })
+                    })
                     .collect()
             });
         let mut ensemble = SwingEnsemble {
@@ -359,4 +380,24 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
         larger_bin,
         swing,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::panic_message;
+
+    #[test]
+    fn panic_message_reads_literal_and_formatted_payloads() {
+        let literal = std::thread::spawn(|| panic!("literal")).join().unwrap_err();
+        assert_eq!(panic_message(literal.as_ref()), "literal");
+        let seed = 4;
+        let formatted = std::thread::spawn(move || panic!("seed {seed}"))
+            .join()
+            .unwrap_err();
+        assert_eq!(panic_message(formatted.as_ref()), "seed 4");
+        let other = std::thread::spawn(|| std::panic::panic_any(7_u8))
+            .join()
+            .unwrap_err();
+        assert_eq!(panic_message(other.as_ref()), "(no message)");
+    }
 }
