@@ -982,6 +982,35 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
     })
 }
 
+/// The Table 9 line of a summary: the mean angle and its difference to the measured 53°, the
+/// seeds that gave no angle, and the column tops where no seed did.
+fn table9_sentence(t: &RunSummary) -> String {
+    let target = crate::calibration::paper_chain::TARGET_REPOSE_DEG;
+    let failed = if t.failed_seeds > 0 {
+        format!("; {} seed(s) without angle", t.failed_seeds)
+    } else {
+        String::new()
+    };
+    if t.angles_deg.is_empty() {
+        let tops: Vec<String> = t
+            .pile_heights_m
+            .iter()
+            .map(|h| format!("{:.1} mm", h * 1e3))
+            .collect();
+        return format!(
+            "Table 9 set: no angle at any seed (the column stands; tops {}), measured {target}°: not comparable (target: within 2°).\n\n",
+            tops.join(", ")
+        );
+    }
+    let seeds: Vec<String> = t.angles_deg.iter().map(|a| format!("{a:.2}°")).collect();
+    format!(
+        "Table 9 set: sandfish {:.2}° (seeds: {}{failed}), measured {target}°: difference {:+.2}° (target: within 2°).\n\n",
+        t.mean_deg,
+        seeds.join(", "),
+        t.mean_deg - target
+    )
+}
+
 impl CalibrateOutcome {
     /// Markdown: agreement, the table, the Table 9 set, the re-done analysis, the verification.
     pub fn markdown(&self, preset: &ReposePreset) -> String {
@@ -1012,16 +1041,7 @@ impl CalibrateOutcome {
             ));
         }
         if let Some(t) = &self.table9 {
-            md.push_str(&format!(
-                "Table 9 set: sandfish {:.2}° (seeds: {}), measured 53°: difference {:+.2}° (target: within 2°).\n\n",
-                t.mean_deg,
-                t.angles_deg
-                    .iter()
-                    .map(|a| format!("{a:.2}°"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                t.mean_deg - 53.0
-            ));
+            md.push_str(&table9_sentence(t));
         }
         md.push_str(&results_markdown(&self.summaries));
         md.push('\n');
@@ -1067,6 +1087,19 @@ mod tests {
             failed_seeds: usize::from(!ours.is_finite()),
             pile_heights_m: vec![0.02],
         }
+    }
+
+    #[test]
+    fn table9_sentence_names_standing_columns_instead_of_nan() {
+        let column = summary(53.0, f64::NAN);
+        let text = table9_sentence(&column);
+        assert!(text.contains("no angle at any seed"), "{text}");
+        assert!(text.contains("tops 20.0 mm"), "{text}");
+        assert!(!text.contains("NaN"), "{text}");
+        let pile = summary(53.0, 51.5);
+        let text = table9_sentence(&pile);
+        assert!(text.contains("sandfish 51.50°"), "{text}");
+        assert!(text.contains("difference -1.50°"), "{text}");
     }
 
     #[test]
