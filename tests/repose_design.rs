@@ -205,3 +205,48 @@ fn friction_readings_exchange_the_named_columns_only() {
             .contains("friction_reading")
     );
 }
+
+/// The paper's analysis re-done on a set of angles (`repose_recalibration::recalibrate`), fed
+/// the paper's own 46 angles, is the paper's chain: Table 6's effects, run 4 of Table 7 as the
+/// closest to 53°, eq. (5) as refitted from Table 8, and a 53° setting inside the cube.
+#[test]
+fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
+    use sandfish::calibration::paper_chain;
+    use sandfish::experiments::repose_design::RunSummary;
+    use sandfish::experiments::repose_recalibration::recalibrate;
+    let summaries: Vec<RunSummary> = paper_design()
+        .unwrap()
+        .into_iter()
+        .map(|run| {
+            let a = run.paper_angle_deg.unwrap();
+            RunSummary {
+                run,
+                angles_deg: vec![a],
+                mean_deg: a,
+                seed_sd_deg: None,
+                at_rest: true,
+                failed_seeds: 0,
+                pile_heights_m: vec![0.02],
+            }
+        })
+        .collect();
+    let rc = recalibrate(&summaries).unwrap();
+    // Same code, same numbers: equal to the last bit.
+    assert_eq!(rc.screening, rc.paper_screening);
+    assert_eq!(rc.closest_climbing_run, 4);
+    let refit = paper_chain::refit_eq5().unwrap();
+    assert_eq!(rc.fit.surface.coefficients, refit.surface.coefficients);
+    let best = rc.solutions.first().expect("a 53° solution");
+    // The desirability is 1 at 53° and 0 at ±10°: above 0.99 the surface reaches 53°.
+    assert!(best.desirability > 0.99, "{best:?}");
+    assert!((best.predicted - 53.0).abs() < 0.1, "{best:?}");
+    let v = rc.verification_factors().expect("verification run");
+    let centre = ReposeFactors::table4_centre();
+    assert_eq!(v.surface_energy_j_m2, centre.surface_energy_j_m2);
+    assert_eq!(v.restitution_pp, best.actual[0]);
+    // A run without an angle (a standing column) stops the chain with the run named.
+    let mut missing = summaries.clone();
+    missing[0].mean_deg = f64::NAN;
+    let err = recalibrate(&missing).unwrap_err().to_string();
+    assert!(err.contains("pb01"), "{err}");
+}
