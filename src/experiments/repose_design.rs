@@ -1029,16 +1029,23 @@ impl CalibrateOutcome {
             ));
         }
         if let Some(r) = &self.rank_agreement {
-            md.push_str(&format!(
-                "In order, with the {} standing column(s) ranked above every pile: Spearman ρ = **{:.3}** \
-                 over {} runs; the paper's mean angle of the runs that stood {:.2}°, of the runs that \
-                 formed piles {:.2}°.\n\n",
-                r.columns,
-                r.spearman,
-                r.n,
-                r.paper_mean_of_columns_deg,
-                r.paper_mean_of_piles_deg
-            ));
+            if r.columns == 0 {
+                md.push_str(&format!(
+                    "Every run formed a pile: Spearman ρ = **{:.3}** over {} runs.\n\n",
+                    r.spearman, r.n
+                ));
+            } else {
+                md.push_str(&format!(
+                    "In order, with the {} standing column(s) ranked above every pile: Spearman ρ = **{:.3}** \
+                     over {} runs; the paper's mean angle of the runs that stood {:.2}°, of the runs that \
+                     formed piles {:.2}°.\n\n",
+                    r.columns,
+                    r.spearman,
+                    r.n,
+                    r.paper_mean_of_columns_deg,
+                    r.paper_mean_of_piles_deg
+                ));
+            }
         }
         if let Some(t) = &self.table9 {
             md.push_str(&table9_sentence(t));
