@@ -189,12 +189,13 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.4,
-            // Swing bin 250 × 150 mm, 0.45 s (four periods): session 4, after force chains to
-            // the 90 mm bin's side walls stopped two seeds of three (docs/tools-in-soil.md §7.4).
-            swing_bin: bin(0.25, 0.15, 0.03, 3.0, 20e6),
+            // Swing bin 150 mm wide since session 4, after force chains to the 90 mm bin's side
+            // walls stopped two seeds of three (docs/tools-in-soil.md §7.4); 350 mm long for
+            // 0.85 s (eight periods) since session 5, from the power calculation of §7.5.
+            swing_bin: bin(0.35, 0.15, 0.03, 3.0, 20e6),
             body_depth_m: 0.008,
             wave_speed_m_s: 0.48,
-            swing_duration_s: 0.45,
+            swing_duration_s: 0.85,
             swing_analysis_start_s: 0.05,
             swing_slip: 0.5,
             swing_ramp_s: 0.05,
@@ -220,10 +221,12 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.6,
-            swing_bin: bin(0.23, 0.07, 0.04, 3.0, 20e6),
-            body_depth_m: 0.02,
+            // Swing: the quick rules scaled by the body (0.6/0.4), session 5 (§7.5); the
+            // 230 × 70 mm bin before stopped on the overlap guard at 0.078 s.
+            swing_bin: bin(0.48, 0.17, 0.045, 3.0, 20e6),
+            body_depth_m: 0.012,
             wave_speed_m_s: 0.36,
-            swing_duration_s: 0.3,
+            swing_duration_s: 1.7,
             swing_analysis_start_s: 0.1,
             swing_slip: 0.5,
             swing_ramp_s: 0.1,

@@ -1,7 +1,7 @@
 //! Quick-scale tools-in-soil checks (docs/tools-in-soil.md §9): a reduced wedge sweep (30°, 40°,
 //! 50°) and two serrated wedges (b, e) on the three quick-preset beds, and the swinging body.
-//! One study is shared by the tests (about 1.5 minutes of wedges and 6 minutes of CPU for the six
-//! swing runs, which run concurrently: ≈ 4.5 minutes on two idle cores).
+//! One study is shared by the tests (about 1.5 minutes of wedges and ≈ 15 minutes of CPU for the
+//! six eight-period swing runs, which run concurrently on the two cores).
 //!
 //! Two kinds of check on each result:
 //! * an insta snapshot of the values at three decimals: the engine is deterministic (same
@@ -24,7 +24,7 @@ fn study() -> &'static ToolStudy {
     static STUDY: OnceLock<ToolStudy> = OnceLock::new();
     STUDY.get_or_init(|| {
         let opts = StudyOptions {
-            // The first three of the preset's six seeds keep the file under three minutes.
+            // The first three of the preset's six seeds for the wedges keep their part near 1.5 minutes.
             preset: ToolPreset {
                 seeds: vec![1, 2, 3],
                 ..ToolPreset::quick()
@@ -131,8 +131,9 @@ fn drag_reduction_snapshot() {
 /// spread), with the snapshot of its numbers.
 fn swing_mean() -> &'static sandfish::experiments::swing::SwingMean {
     let ens = study().swing.as_ref().expect("swing requested");
-    // Measured: seed 4 stops on the 30 % guard at step 5 307, two 3 mm grains 20 mm outside the
-    // body's sweep (docs/tools-in-soil.md §7.4); the others complete.
+    // Measured: seed 4 stops on the 30 % guard at step 32 205 (0.41 s), a 6 mm and a 3 mm grain
+    // 5–9 mm outside the body's sweep near the surface (docs/tools-in-soil.md §7.5); the others
+    // complete.
     assert!(
         ens.runs.len() >= MIN_TOOL_SEEDS,
         "completed {}, stopped: {:?}",
@@ -149,8 +150,8 @@ fn swing_flank_pressures_lock_to_the_wave_frequency_in_anti_phase() {
     let f0 = mean.wave_frequency_hz;
     let resolution = 1.0 / mean.analysed_periods();
     for flank in [&mean.left, &mean.right] {
-        // Four analysed periods: frequencies closer than 1/T = f0/4 are not separable, so the
-        // best-fitting frequency of the seed mean must lie within f0/4 of v/λ.
+        // Eight analysed periods: frequencies closer than 1/T = f0/8 are not separable, so the
+        // best-fitting frequency of the seed mean must lie within f0/8 of v/λ.
         assert!(
             (flank.dominant_frequency_hz / f0 - 1.0).abs() <= resolution,
             "dominant {} Hz vs v/λ = {f0} Hz",
@@ -181,7 +182,7 @@ fn swing_flank_pressures_lock_to_the_wave_frequency_in_anti_phase() {
     }
     // The numbers themselves (deterministic: any change of the trajectories shows here).
     let text = format!(
-        "seeds averaged: {}\nbest-fit frequency (Hz): left {:.2}, right {:.2}\namplitude (kPa): left {:.1}, right {:.1}\nR²: left {:.2}, right {:.2}\np: left {:.4}, right {:.4}\nphase difference: {:.0}°\n",
+        "seeds averaged: {}\nbest-fit frequency (Hz): left {:.2}, right {:.2}\namplitude (kPa): left {:.1}, right {:.1}\nR²: left {:.2}, right {:.2}\np: left {:.1e}, right {:.1e}\nphase difference: {:.0}°\n",
         mean.seeds,
         mean.left.dominant_frequency_hz,
         mean.right.dominant_frequency_hz,
@@ -196,8 +197,9 @@ fn swing_flank_pressures_lock_to_the_wave_frequency_in_anti_phase() {
     insta::assert_snapshot!("swing_seed_mean_quick", text);
 }
 
+/// Four periods gave p = 0.0077 and 0.015 (docs/tools-in-soil.md §7.4); eight, chosen by the
+/// power calculation of §7.5 with the 1 % level kept, give 1.0e-5 and 7.5e-6.
 #[test]
-#[ignore = "quick swing, five seeds: p = 0.0077 (left) and 0.015 (right) against 0.01 (docs/tools-in-soil.md §7.4)"]
 fn swing_periodic_component_is_significant_at_one_percent() {
     let mean = swing_mean();
     for flank in [&mean.left, &mean.right] {
