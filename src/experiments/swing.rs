@@ -442,6 +442,30 @@ mod tests {
         2.0 * v.abs() - 1.0
     }
 
+    /// The closed form of docs/tools-in-soil.md §7.5: on (2, m) degrees of freedom the F tail
+    /// is (1 + 2F/m)^(−m/2), so the p of the v/λ sinusoid is (1 − R²)^(m/2), m = n_eff − 3.
+    #[test]
+    fn p_value_is_the_closed_form_of_the_two_parameter_f_tail() {
+        let w = 2.0 * std::f64::consts::PI * 10.0;
+        let run = run_of(
+            |t| 5.0 + (w * t).cos() + 2.0 * noise(t),
+            |t| 5.0 - (w * t).cos() + 4.0 * noise(t),
+        );
+        for flank in [&run.left, &run.right] {
+            let m = flank.effective_bins - 3.0;
+            let closed = (1.0 - flank.r_squared).powf(m / 2.0);
+            // Both sides are evaluated in f64; the incomplete beta agrees to ~1e-12 relative.
+            assert!(
+                (flank.p_value / closed - 1.0).abs() < 1e-9,
+                "p {} vs closed form {closed} (R² {}, n_eff {})",
+                flank.p_value,
+                flank.r_squared,
+                flank.effective_bins
+            );
+            assert!(flank.p_value > 0.0 && flank.p_value < 1.0);
+        }
+    }
+
     #[test]
     fn seed_mean_cancels_noise_of_opposite_sign_and_passes_figure8() {
         let w = 2.0 * std::f64::consts::PI * 10.0;
