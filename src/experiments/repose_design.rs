@@ -1068,6 +1068,9 @@ impl CalibrateOutcome {
                 v.angles_deg.len(),
                 v.mean_deg - 53.0
             )),
+            None if self.recalibration.is_err() => md.push_str(
+                "\nNo verification run: the analysis above did not run, so there is no 53° solution.\n",
+            ),
             None => md.push_str("\nNo verification run (no 53° solution inside the Box–Behnken cube, or not requested).\n"),
         }
         md
