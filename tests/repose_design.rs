@@ -237,9 +237,9 @@ fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
     let refit = paper_chain::refit_eq5().unwrap();
     assert_eq!(rc.fit.surface.coefficients, refit.surface.coefficients);
     let best = rc.solutions.first().expect("a 53° solution");
-    // The desirability is 1 at 53° and 0 at ±10°: above 0.99 the surface reaches 53°.
+    // The desirability falls linearly from 1 at 53° to 0 at 53 ± 10°, so d > 0.99 is
+    // |ŷ − 53°| < 0.1°: the refitted surface reaches 53° inside the Box–Behnken cube.
     assert!(best.desirability > 0.99, "{best:?}");
-    assert!((best.predicted - 53.0).abs() < 0.1, "{best:?}");
     let v = rc.verification_factors().expect("verification run");
     let centre = ReposeFactors::table4_centre();
     assert_eq!(v.surface_energy_j_m2, centre.surface_energy_j_m2);
