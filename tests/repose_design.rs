@@ -5,8 +5,8 @@
 
 use sandfish::experiments::repose::{ReposeFactors, ReposePreset};
 use sandfish::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, RunnerOptions, SeedSubset, calibrate, design_tasks,
-    paper_design, table9_run,
+    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
+    design_tasks, paper_design, table9_run,
 };
 use sandfish::paper::calibration_tables::table4_factor_levels;
 
@@ -88,6 +88,7 @@ fn config(seeds: u64, seed_subset: SeedSubset, only_runs: Option<&[&str]>) -> Ca
         verify: false,
         surface_energy_factor: 1.0,
         friction_reading: FrictionReading::AsPrinted,
+        replicate_packings: ReplicatePackings::Shared,
     }
 }
 
@@ -137,6 +138,49 @@ fn run_selection_and_seed_subsets_give_the_stated_tasks() {
         [
             "table9#1", "bbd02#1", "bbd02#2", "bbd02#3", "bbd02#4", "bbd02#5"
         ]
+    );
+}
+
+#[test]
+fn distinct_replicate_packings_give_each_centre_point_its_own_seeds() {
+    // Shared (the default): the five centre points run at the same packing seeds, so they are
+    // one run five times. Distinct: the i-th repeat over the whole design (bbd02 0, bbd12 1,
+    // bbd16 2, bbd20 3, bbd29 4, whichever runs are selected) runs at seeds i·n + 1..=i·n + n;
+    // runs that are not repeats (and the Table 9 set) keep seeds 1..=n.
+    let mut cfg = config(
+        2,
+        SeedSubset::Listed(vec!["bbd02".into(), "bbd12".into(), "bbd29".into()]),
+        Some(&["table9", "bbd01", "bbd02", "bbd12", "bbd16", "bbd29"]),
+    );
+    assert_eq!(
+        task_ids(&cfg),
+        [
+            "table9#1", "bbd01#1", "bbd02#1", "bbd12#1", "bbd16#1", "bbd29#1", "bbd02#2",
+            "bbd12#2", "bbd29#2"
+        ]
+    );
+    cfg.replicate_packings = ReplicatePackings::Distinct;
+    assert_eq!(
+        task_ids(&cfg),
+        [
+            "table9#1", "bbd01#1", "bbd02#1", "bbd12#3", "bbd16#5", "bbd29#9", "bbd02#2",
+            "bbd12#4", "bbd29#10"
+        ]
+    );
+    // Every (factors, packing seed) pair is distinct, which is what the pure error needs.
+    let (_, tasks) = design_tasks(&cfg).unwrap();
+    for (i, a) in tasks.iter().enumerate() {
+        for b in &tasks[..i] {
+            assert!(a.0.factors != b.0.factors || a.1 != b.1, "{} {}", a.0.id, b.0.id);
+        }
+    }
+    // A repeat keeps its seeds when run alone (resuming a folder with other --runs).
+    cfg.only_runs = Some(vec!["bbd16".into()]);
+    assert_eq!(task_ids(&cfg), ["bbd16#5"]);
+    let err = ReplicatePackings::from_name("random").unwrap_err().to_string();
+    assert!(
+        err.contains("calibrate.replicate_packings") && err.contains("random"),
+        "{err}"
     );
 }
 

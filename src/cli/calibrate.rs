@@ -5,7 +5,7 @@ use clap::Args;
 use sandfish::experiments::experiment_files::ReposeExperiment;
 use sandfish::experiments::repose::ReposePreset;
 use sandfish::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, RunnerOptions, SeedSubset, calibrate, parity_plot,
+    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate, parity_plot,
     results_csv,
 };
 use sandfish::report::write_atomically;
@@ -54,6 +54,11 @@ pub struct CalibrateArgs {
     /// swapped-pp (E ↔ F) or swapped-all (E ↔ F, H ↔ J). Investigation of docs/repose.md.
     #[arg(long, default_value = "printed")]
     friction_reading: String,
+    /// Packings of repeated design points (Table 8's five centre points): shared (each repeat
+    /// at seeds 1..N, identical runs) or distinct (the i-th repeat at seeds i·N+1..i·N+N, its
+    /// own packing as in EDEM: gives the Box–Behnken fit a pure error).
+    #[arg(long, default_value = "shared")]
+    replicate_packings: String,
 }
 
 /// Run, write results.csv, parity.svg, summary.md; print the summary.
@@ -72,6 +77,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         list => SeedSubset::Listed(list.split(',').map(|id| id.trim().to_string()).collect()),
     };
     let friction_reading = FrictionReading::from_name(&args.friction_reading)?;
+    let replicate_packings = ReplicatePackings::from_name(&args.replicate_packings)?;
     let (preset, source) = match &args.scenario {
         Some(path) => (
             ReposeExperiment::from_file(path)?.preset,
@@ -96,10 +102,11 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         verify: !args.no_verify,
         surface_energy_factor: args.surface_energy_factor,
         friction_reading,
+        replicate_packings,
     })?;
     let md = format!(
         "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{} --jobs {} \
-         --surface-energy-factor {} --friction-reading {}\n\n\
+         --surface-energy-factor {} --friction-reading {} --replicate-packings {}\n\n\
          Runs: {} simulations, {:.0} s of wall time summed over their own clocks (recorded in \
          {}/runs, kept when a finished run is read back); wall time of this invocation: {:.0} s \
          (finished runs are not recomputed).\n\n{}",
@@ -112,6 +119,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         args.jobs,
         args.surface_energy_factor,
         args.friction_reading,
+        args.replicate_packings,
         outcome.records.len(),
         outcome.records.iter().map(|r| r.wall_s).sum::<f64>(),
         args.out.display(),

@@ -505,9 +505,9 @@ impl ReposeExperiment {
             p.name,
             self.description,
             p.coarse_grain_k,
-            p.coarse_grain_k,
-            2.0 * p.coarse_grain_k,
-            3.0 * p.coarse_grain_k,
+            scaled_diameter_mm(1.0, p.coarse_grain_k),
+            scaled_diameter_mm(2.0, p.coarse_grain_k),
+            scaled_diameter_mm(3.0, p.coarse_grain_k),
             p.fill_packing_fraction,
             p.rolling_resistance,
             p.jkr_model,
@@ -526,6 +526,12 @@ impl ReposeExperiment {
             self.seed
         )
     }
+}
+
+/// The paper's diameter `d_mm` × k, rounded to 1 nm so that the summary reads 3.3 mm, not
+/// the binary 3.3000000000000003 of 3 × 1.1.
+fn scaled_diameter_mm(d_mm: f64, k: f64) -> f64 {
+    (d_mm * k * 1e6).round() / 1e6
 }
 
 /// The embedded repose file of a built-in scale. Each embedded file is parsed by
@@ -884,4 +890,19 @@ impl ToolPreset {
 pub(crate) fn embedded_tools(text: &str) -> ToolPreset {
     ToolPreset::from_toml_str(text, "embedded tools experiment file")
         .expect("embedded tools files parse (tests/experiment_scenarios.rs)")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_prints_scaled_diameters_without_binary_noise() {
+        // 3 × 1.1 is 3.3000000000000003 in binary; the summary must read 3.3.
+        assert_eq!(format!("{}", scaled_diameter_mm(3.0, 1.1)), "3.3");
+        let text = include_str!("../../validation/scenarios/experiments/repose_reference.toml")
+            .replace("coarse_grain_k = 1.15", "coarse_grain_k = 1.1");
+        let summary = ReposeExperiment::from_toml_str(&text, "k = 1.1").unwrap().summary();
+        assert!(summary.contains("(diameters 1.1/2.2/3.3 mm)"), "{summary}");
+    }
 }

@@ -818,6 +818,53 @@ pub struct CalibrateConfig {
     /// Which of the paper's columns are read as static and which as rolling friction
     /// (investigation; the default is the tables as printed).
     pub friction_reading: FrictionReading,
+    /// Whether repeated design points (Table 8's five centre points) share their packings or
+    /// each get their own.
+    pub replicate_packings: ReplicatePackings,
+}
+
+/// The packing seeds of repeated design points. Table 8 repeats its centre point five times
+/// (runs 2, 12, 16, 20, 29); in EDEM the repeats differ by their random packing (48.54–53.52°),
+/// and that spread is the pure error of the Box–Behnken fit's lack-of-fit test
+/// (`calibration::anova::pure_error`). sandfish is deterministic, so identical inputs at the
+/// same seed are identical runs and give no pure error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReplicatePackings {
+    /// Every run uses packing seeds 1..=n (the committed tables): repeats are identical.
+    Shared,
+    /// The i-th repeat of a set within its table (i = 0, 1, ...; design order) uses packing
+    /// seeds i·n + 1 ..= i·n + n, so each repeat is its own random packing, as in EDEM.
+    Distinct,
+}
+
+impl ReplicatePackings {
+    /// `shared` or `distinct`.
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "shared" => Ok(Self::Shared),
+            "distinct" => Ok(Self::Distinct),
+            other => Err(SandfishError::invalid(
+                "calibrate.replicate_packings",
+                other,
+                "shared or distinct",
+            )),
+        }
+    }
+}
+
+/// For each run of `design`, how many earlier runs of the same table have bitwise-equal
+/// factors: 0 for a set's first occurrence, 1 for its first repeat, ...
+fn repeat_indices(design: &[DesignRun]) -> Vec<u64> {
+    design
+        .iter()
+        .enumerate()
+        .map(|(i, run)| {
+            design[..i]
+                .iter()
+                .filter(|r| r.table == run.table && r.factors == run.factors)
+                .count() as u64
+        })
+        .collect()
 }
 
 /// How the design's friction columns are read (docs/repose.md, "Results and investigation",
@@ -907,6 +954,13 @@ pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<Des
     }
     let mut design = paper_design()?;
     design.push(table9_run());
+    // Repeats are counted over the whole design, so a run's packing seeds do not depend on
+    // which other runs `--runs` selects (a folder resumed with other runs stays consistent).
+    let repeats: std::collections::BTreeMap<String, u64> = design
+        .iter()
+        .map(|run| run.id.clone())
+        .zip(repeat_indices(&design))
+        .collect();
     if let Some(ids) = &config.only_runs {
         design.retain(|run| ids.contains(&run.id));
     }
@@ -925,13 +979,27 @@ pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<Des
         };
         tasks.extend((1..=seeds).map(|seed| (run.clone(), seed)));
     }
-    tasks.extend(others.iter().map(|run| (run.clone(), 1)));
+    // The packing seed of a run's seed s: s, or with distinct repeats i·n + s.
+    let offsets: Vec<u64> = match config.replicate_packings {
+        ReplicatePackings::Shared => vec![0; others.len()],
+        ReplicatePackings::Distinct => others
+            .iter()
+            .map(|run| repeats[&run.id] * config.seeds)
+            .collect(),
+    };
+    tasks.extend(
+        others
+            .iter()
+            .zip(&offsets)
+            .map(|(run, offset)| (run.clone(), offset + 1)),
+    );
     for seed in 2..=config.seeds {
         tasks.extend(
             others
                 .iter()
-                .filter(|run| config.seed_subset.includes(run))
-                .map(|run| (run.clone(), seed)),
+                .zip(&offsets)
+                .filter(|(run, _)| config.seed_subset.includes(run))
+                .map(|(run, offset)| (run.clone(), offset + seed)),
         );
     }
     Ok((design, tasks))

@@ -7,7 +7,7 @@ use super::Section;
 use crate::Result;
 use crate::experiments::repose::ReposePreset;
 use crate::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, RunnerOptions, SeedSubset, calibrate, parity_plot,
+    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate, parity_plot,
     results_csv,
 };
 
@@ -32,6 +32,7 @@ pub fn section() -> Result<Section> {
         verify: true,
         surface_energy_factor: 1.0,
         friction_reading: FrictionReading::AsPrinted,
+        replicate_packings: ReplicatePackings::Shared,
     })?;
     let mut md = format!(
         "The paper's 46 calibration parameter sets (Tables 5, 7, 8; the factors a table does not \
