@@ -204,8 +204,8 @@ fn check_run_inputs(runs: &Path, tasks: &[(DesignRun, u64)], preset: &ReposePres
     match std::fs::read_to_string(&path) {
         Ok(existing) => {
             // Every line must be known, except the runs of ids the folder has not seen yet
-            // (a later invocation with more `--runs`), which are added, and the verification
-            // runs (their factors depend on the analysis).
+            // (a later invocation with more `--runs`, a verification at a new solution: its id
+            // is the hash of its factors), which are added.
             let known: std::collections::BTreeSet<&str> = existing.lines().collect();
             let known_ids: std::collections::BTreeSet<&str> = existing
                 .lines()
@@ -213,9 +213,7 @@ fn check_run_inputs(runs: &Path, tasks: &[(DesignRun, u64)], preset: &ReposePres
                 .collect();
             let mut added = String::new();
             for line in text.lines() {
-                if known.contains(line)
-                    || line.starts_with("verify ")
-                    || PRESET_LINES_ADDED_WITH_DEFAULTS.contains(&line)
+                if known.contains(line) || PRESET_LINES_ADDED_WITH_DEFAULTS.contains(&line)
                 {
                     continue;
                 }
@@ -1026,7 +1024,7 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
         factors.surface_energy_j_m2 *= k_factor;
         let factors = config.friction_reading.apply(factors);
         let run = DesignRun {
-            id: "verify".into(),
+            id: verification_id(&factors),
             table: "verify".into(),
             run: 1,
             factors,
@@ -1048,6 +1046,18 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
         verification,
         records,
     })
+}
+
+/// The id (and record file name) of the verification run at `factors`: `verify-` and the
+/// FNV-1a hash of the factors' exact Debug text. A folder resumed with more runs or other
+/// replicate packings may reach another 53° solution; its verification is then a new run, never
+/// the record of the old solution read back under the same name.
+pub fn verification_id(factors: &ReposeFactors) -> String {
+    let text = format!("{factors:?}");
+    format!(
+        "verify-{:016x}",
+        crate::record::checkpoint::fnv1a_64(text.as_bytes())
+    )
 }
 
 /// The Table 9 line of a summary: the mean angle and its difference to the measured 53°, the
@@ -1131,7 +1141,8 @@ impl CalibrateOutcome {
         }
         match &self.verification {
             Some(v) => md.push_str(&format!(
-                "\nVerification run at the best 53° solution (other factors at the centre levels): {:.2}° ({} seed(s)), {:+.2}° from 53°.\n",
+                "\nVerification run at the best 53° solution (other factors at the centre levels; records runs/{}_seed*.csv): {:.2}° ({} seed(s)), {:+.2}° from 53°.\n",
+                v.run.id,
                 v.mean_deg,
                 v.angles_deg.len(),
                 v.mean_deg - 53.0
@@ -1232,6 +1243,32 @@ mod tests {
         changed.factors.surface_energy_j_m2 = 1.0;
         let err = check_run_inputs(&dir, &[(changed, seed)], &preset).unwrap_err();
         assert!(err.to_string().contains("calibrate.out"), "{err}");
+        // Verifications at two solutions are two runs with two ids, both recorded.
+        let verify = |e: f64| {
+            let (mut run, seed) = task("bbd02");
+            run.factors.static_friction_pp = e;
+            run.id = verification_id(&run.factors);
+            run.table = "verify".into();
+            (run, seed)
+        };
+        let (first, second) = (verify(0.58), verify(0.59));
+        assert_ne!(first.0.id, second.0.id);
+        check_run_inputs(&dir, std::slice::from_ref(&first), &preset).unwrap();
+        check_run_inputs(&dir, std::slice::from_ref(&second), &preset).unwrap();
+        let text = std::fs::read_to_string(dir.join("inputs.txt")).unwrap();
+        assert!(text.contains(&first.0.id) && text.contains(&second.0.id), "{text}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn verification_id_is_the_fnv_hash_of_the_exact_factors() {
+        // Pinned, so that the record name of a verification is the same on every machine; the
+        // value is FNV-1a of the Debug line `table9 ReposeFactors { .. }` of
+        // validation/repose_quick/runs/inputs.txt, computed independently in Python.
+        let table9 = table9_run().factors;
+        assert_eq!(verification_id(&table9), "verify-a58f1b8075addd94");
+        let mut nudged = table9;
+        nudged.static_friction_pp = f64::from_bits(table9.static_friction_pp.to_bits() + 1);
+        assert_ne!(verification_id(&nudged), verification_id(&table9));
     }
 }
