@@ -171,13 +171,20 @@ fn distinct_replicate_packings_give_each_centre_point_its_own_seeds() {
     let (_, tasks) = design_tasks(&cfg).unwrap();
     for (i, a) in tasks.iter().enumerate() {
         for b in &tasks[..i] {
-            assert!(a.0.factors != b.0.factors || a.1 != b.1, "{} {}", a.0.id, b.0.id);
+            assert!(
+                a.0.factors != b.0.factors || a.1 != b.1,
+                "{} {}",
+                a.0.id,
+                b.0.id
+            );
         }
     }
     // A repeat keeps its seeds when run alone (resuming a folder with other --runs).
     cfg.only_runs = Some(vec!["bbd16".into()]);
     assert_eq!(task_ids(&cfg), ["bbd16#5"]);
-    let err = ReplicatePackings::from_name("random").unwrap_err().to_string();
+    let err = ReplicatePackings::from_name("random")
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("calibrate.replicate_packings") && err.contains("random"),
         "{err}"
@@ -280,6 +287,37 @@ fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
     assert_eq!(rc.closest_climbing_run, 4);
     let refit = paper_chain::refit_eq5().unwrap();
     assert_eq!(rc.fit.surface.coefficients, refit.surface.coefficients);
+    // Its ANOVA is the paper-chain refit's, and the paper's centre points (48.54–53.52°) give a
+    // lack-of-fit test on (10, 4) degrees of freedom (24 residual d.o.f. less 4 of pure error).
+    assert_eq!(rc.anova, paper_chain::refit_anova().unwrap());
+    let lof = rc
+        .anova
+        .lack_of_fit
+        .as_ref()
+        .expect("pure error from the replicates");
+    assert_eq!((lof.df_lack_of_fit, lof.df_pure_error), (10, 4));
+    let md = rc.markdown().unwrap();
+    assert!(
+        md.contains("**ANOVA of the refit**") && md.contains("F(10, 4)"),
+        "{md}"
+    );
+    // Identical replicates (a deterministic engine at one seed) leave no pure error, and the
+    // summary says so instead of printing an infinite F.
+    let mut identical = summaries.clone();
+    let centre_angle = identical
+        .iter()
+        .find(|s| s.run.id == "bbd02")
+        .unwrap()
+        .mean_deg;
+    for s in identical
+        .iter_mut()
+        .filter(|s| ["bbd02", "bbd12", "bbd16", "bbd20", "bbd29"].contains(&s.run.id.as_str()))
+    {
+        s.mean_deg = centre_angle;
+    }
+    let flat = recalibrate(&identical).unwrap();
+    assert!(flat.anova.lack_of_fit.is_none());
+    assert!(flat.markdown().unwrap().contains("no pure error"));
     let best = rc.solutions.first().expect("a 53° solution");
     // The desirability falls linearly from 1 at 53° to 0 at 53 ± 10°, so d > 0.99 is
     // |ŷ − 53°| < 0.1°: the refitted surface reaches 53° inside the Box–Behnken cube.

@@ -5,8 +5,8 @@ use clap::Args;
 use sandfish::experiments::experiment_files::ReposeExperiment;
 use sandfish::experiments::repose::ReposePreset;
 use sandfish::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate, parity_plot,
-    results_csv,
+    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
+    parity_plot, results_csv,
 };
 use sandfish::report::write_atomically;
 use sandfish::{Result, SandfishError};

@@ -902,7 +902,9 @@ mod tests {
         assert_eq!(format!("{}", scaled_diameter_mm(3.0, 1.1)), "3.3");
         let text = include_str!("../../validation/scenarios/experiments/repose_reference.toml")
             .replace("coarse_grain_k = 1.15", "coarse_grain_k = 1.1");
-        let summary = ReposeExperiment::from_toml_str(&text, "k = 1.1").unwrap().summary();
+        let summary = ReposeExperiment::from_toml_str(&text, "k = 1.1")
+            .unwrap()
+            .summary();
         assert!(summary.contains("(diameters 1.1/2.2/3.3 mm)"), "{summary}");
     }
 }

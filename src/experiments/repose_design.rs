@@ -213,8 +213,7 @@ fn check_run_inputs(runs: &Path, tasks: &[(DesignRun, u64)], preset: &ReposePres
                 .collect();
             let mut added = String::new();
             for line in text.lines() {
-                if known.contains(line) || PRESET_LINES_ADDED_WITH_DEFAULTS.contains(&line)
-                {
+                if known.contains(line) || PRESET_LINES_ADDED_WITH_DEFAULTS.contains(&line) {
                     continue;
                 }
                 match line.split_once(" ReposeFactors") {
@@ -1256,7 +1255,10 @@ mod tests {
         check_run_inputs(&dir, std::slice::from_ref(&first), &preset).unwrap();
         check_run_inputs(&dir, std::slice::from_ref(&second), &preset).unwrap();
         let text = std::fs::read_to_string(dir.join("inputs.txt")).unwrap();
-        assert!(text.contains(&first.0.id) && text.contains(&second.0.id), "{text}");
+        assert!(
+            text.contains(&first.0.id) && text.contains(&second.0.id),
+            "{text}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -3,6 +3,7 @@
 //! 53°, the quadratic fit to the 29 Box–Behnken runs (its eq. 5), the inverse calibration to 53°
 //! and the settings a verification run should use. Each step is returned beside the paper's.
 
+use crate::calibration::anova::{ModelAnova, model_anova};
 use crate::calibration::box_behnken::FactorRange;
 use crate::calibration::inverse::{
     InverseSearch, InverseSolution, TargetDesirability, inverse_solutions,
@@ -30,6 +31,9 @@ pub struct Recalibration {
     pub closest_climbing_run: u32,
     /// Eq. (5) refitted to sandfish's Table 8 angles (actual units).
     pub fit: QuadraticFit,
+    /// Its ANOVA (the statistics the paper quotes under eq. (5), and the lack-of-fit test when
+    /// the centre-point replicates differ: `calibrate --replicate-packings distinct`).
+    pub anova: ModelAnova,
     /// Settings of D, E, F, G predicted to give 53°, best first.
     pub solutions: Vec<InverseSolution>,
 }
@@ -79,6 +83,7 @@ pub fn recalibrate(summaries: &[RunSummary]) -> Result<Recalibration> {
         .map(|r| angle_of(summaries, &format!("bbd{r:02}")))
         .collect::<Result<_>>()?;
     let fit = fit_quadratic(&chain::RSM_FACTORS, &x, &bbd_y)?;
+    let anova = model_anova(&x, &bbd_y, &fit.least_squares)?;
     let ranges: Vec<FactorRange> = chain::bbd_ranges()?;
     let target = chain::TARGET_REPOSE_DEG;
     let desirability = TargetDesirability::new(target - 10.0, target, target + 10.0)?;
@@ -94,6 +99,7 @@ pub fn recalibrate(summaries: &[RunSummary]) -> Result<Recalibration> {
         climbing,
         closest_climbing_run,
         fit,
+        anova,
         solutions,
     })
 }
@@ -114,8 +120,84 @@ impl Recalibration {
         })
     }
 
+    /// The fit statistics of sandfish's refit beside the same ANOVA of the paper's Table 8
+    /// angles and the values printed under eq. (5).
+    fn anova_markdown(&self) -> Result<String> {
+        let paper = chain::refit_anova()?;
+        let printed = |name: &str| chain::paper_statistic(name).map(|v| format!("{v}"));
+        let lack_of_fit = |a: &ModelAnova| {
+            a.lack_of_fit.as_ref().map_or(
+                "– (no pure error: the centre-point replicates are identical)".to_string(),
+                |l| {
+                    format!(
+                        "F({}, {}) = {:.2}, p = {:.3}",
+                        l.df_lack_of_fit, l.df_pure_error, l.f_value, l.p_value
+                    )
+                },
+            )
+        };
+        let row = |name: &str, s: f64, p: f64, printed: String| {
+            vec![
+                name.to_string(),
+                format!("{s:.4}"),
+                format!("{p:.4}"),
+                printed,
+            ]
+        };
+        let (s, p) = (&self.anova, &paper);
+        let rows = vec![
+            row("R²", s.r_squared, p.r_squared, printed("r_squared")?),
+            row(
+                "adjusted R²",
+                s.adj_r_squared,
+                p.adj_r_squared,
+                printed("adj_r_squared")?,
+            ),
+            row(
+                "predicted R²",
+                s.pred_r_squared,
+                p.pred_r_squared,
+                "–".into(),
+            ),
+            row(
+                "C.V. (%)",
+                s.cv_percent,
+                p.cv_percent,
+                printed("cv_percent")?,
+            ),
+            row(
+                "adequate precision",
+                s.adeq_precision,
+                p.adeq_precision,
+                printed("adeq_precision")?,
+            ),
+            row("model F", s.f_value, p.f_value, printed("model_f_value")?),
+            row("model p", s.p_value, p.p_value, printed("model_p_value")?),
+            vec![
+                "lack of fit".into(),
+                lack_of_fit(s),
+                lack_of_fit(p),
+                "–".into(),
+            ],
+        ];
+        let mut md = String::from(
+            "\n**ANOVA of the refit** (calibration::anova; Design-Expert's definitions) beside the same \
+             analysis of the paper's Table 8 angles and the values printed under eq. (5):\n\n",
+        );
+        md.push_str(&crate::report::markdown_table(
+            &[
+                "statistic",
+                "sandfish",
+                "paper's angles, refitted",
+                "paper, printed",
+            ],
+            &rows,
+        ));
+        Ok(md)
+    }
+
     /// Markdown: Table 6 side by side, Table 7 climbing, eq. (5) coefficients side by side,
-    /// the 53° solutions.
+    /// their ANOVA, the 53° solutions.
     pub fn markdown(&self) -> Result<String> {
         let mut md = String::new();
         md.push_str("**Plackett–Burman effects (Table 6)** from sandfish's 12 angles and from the paper's:\n\n");
@@ -207,6 +289,7 @@ impl Recalibration {
             &["term", "sandfish", "paper eq. (5)"],
             &rows,
         ));
+        md.push_str(&self.anova_markdown()?);
         md.push_str("\n**Inverse calibration to 53°** on sandfish's surface (D, E, F, G; Table 9: 0.187, 0.54, 0.462, 0.355):\n\n");
         let rows: Vec<Vec<String>> = self
             .solutions

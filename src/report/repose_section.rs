@@ -7,8 +7,8 @@ use super::Section;
 use crate::Result;
 use crate::experiments::repose::ReposePreset;
 use crate::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate, parity_plot,
-    results_csv,
+    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
+    parity_plot, results_csv,
 };
 
 /// Packing seeds of the Table 9 set in the report (the other runs: seed 1).
