@@ -900,8 +900,9 @@ mod tests {
     fn summary_prints_scaled_diameters_without_binary_noise() {
         // 3 × 1.1 is 3.3000000000000003 in binary; the summary must read 3.3.
         assert_eq!(format!("{}", scaled_diameter_mm(3.0, 1.1)), "3.3");
-        let text = include_str!("../../validation/scenarios/experiments/repose_reference.toml")
-            .replace("coarse_grain_k = 1.15", "coarse_grain_k = 1.1");
+        let quick = include_str!("../../validation/scenarios/experiments/repose_quick.toml");
+        let text = quick.replace("coarse_grain_k = 2.5", "coarse_grain_k = 1.1");
+        assert_ne!(text, quick, "the quick preset's k line");
         let summary = ReposeExperiment::from_toml_str(&text, "k = 1.1")
             .unwrap()
             .summary();
