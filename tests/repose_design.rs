@@ -265,13 +265,16 @@ fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
     use sandfish::calibration::paper_chain;
     use sandfish::experiments::repose_design::RunSummary;
     use sandfish::experiments::repose_recalibration::recalibrate;
+    // Each run at its own packing seed, as EDEM's random fills were.
     let summaries: Vec<RunSummary> = paper_design()
         .unwrap()
         .into_iter()
-        .map(|run| {
+        .zip(1..)
+        .map(|(run, seed)| {
             let a = run.paper_angle_deg.unwrap();
             RunSummary {
                 run,
+                seeds: vec![seed],
                 angles_deg: vec![a],
                 mean_deg: a,
                 seed_sd_deg: None,
@@ -288,19 +291,30 @@ fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
     let refit = paper_chain::refit_eq5().unwrap();
     assert_eq!(rc.fit.surface.coefficients, refit.surface.coefficients);
     // Its ANOVA is the paper-chain refit's, and the paper's centre points (48.54–53.52°) give a
-    // lack-of-fit test on (10, 4) degrees of freedom (24 residual d.o.f. less 4 of pure error).
-    assert_eq!(rc.anova, paper_chain::refit_anova().unwrap());
-    let lof = rc
-        .anova
+    // lack-of-fit test on (10, 4) degrees of freedom (29 runs − 15 terms = 14 residual d.o.f.,
+    // less 4 of pure error), in the sandfish column and in the paper's.
+    let anova = rc.anova.as_ref().unwrap();
+    assert_eq!(anova, &paper_chain::refit_anova().unwrap());
+    let lof = anova
         .lack_of_fit
         .as_ref()
         .expect("pure error from the replicates");
     assert_eq!((lof.df_lack_of_fit, lof.df_pure_error), (10, 4));
     let md = rc.markdown().unwrap();
-    assert!(
-        md.contains("**ANOVA of the refit**") && md.contains("F(10, 4)"),
-        "{md}"
-    );
+    assert!(md.contains("**ANOVA of the refit**"), "{md}");
+    assert_eq!(md.matches("F(10, 4)").count(), 2, "{md}");
+    // The same angles with the replicates at one shared seed are not independent repeats: no
+    // lack-of-fit test in sandfish's column (the paper's keeps its own).
+    let mut shared = summaries.clone();
+    for s in &mut shared {
+        s.seeds = vec![1];
+    }
+    let rc_shared = recalibrate(&shared).unwrap();
+    assert!(rc_shared.replicates_share_packings);
+    assert!(rc_shared.anova.as_ref().unwrap().lack_of_fit.is_none());
+    let md = rc_shared.markdown().unwrap();
+    assert!(md.contains("share packing seeds"), "{md}");
+    assert_eq!(md.matches("F(10, 4)").count(), 1, "{md}");
     // Identical replicates (a deterministic engine at one seed) leave no pure error, and the
     // summary says so instead of printing an infinite F.
     let mut identical = summaries.clone();
@@ -316,7 +330,8 @@ fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
         s.mean_deg = centre_angle;
     }
     let flat = recalibrate(&identical).unwrap();
-    assert!(flat.anova.lack_of_fit.is_none());
+    assert!(!flat.replicates_share_packings);
+    assert!(flat.anova.as_ref().unwrap().lack_of_fit.is_none());
     assert!(flat.markdown().unwrap().contains("no pure error"));
     let best = rc.solutions.first().expect("a 53° solution");
     // The desirability falls linearly from 1 at 53° to 0 at 53 ± 10°, so d > 0.99 is

@@ -27,11 +27,11 @@ pub struct CalibrateArgs {
     /// --seeds the seeds). Its `name` labels the results; resuming checks it.
     #[arg(long, conflicts_with = "scale")]
     scenario: Option<PathBuf>,
-    /// Packing seeds 1..=N.
+    /// Packing seeds per run: 1..=N (shifted for repeats under --replicate-packings distinct).
     #[arg(long, default_value_t = 3)]
     seeds: u64,
-    /// Runs that get seeds 2..N: all, pb (12 PB runs + Table 9), table9, or a comma list of
-    /// run ids (e.g. bbd02: replicates of Table 8's centre point).
+    /// Runs that get all N seeds (the others run at their first): all, pb (12 PB runs + Table
+    /// 9), table9, or a comma list of run ids (e.g. bbd02: replicates of Table 8's centre point).
     #[arg(long, default_value = "pb")]
     seed_subset: String,
     /// Only these runs: a comma list of ids (pb01..pb12, sa1..sa5, bbd01..bbd29, table9);
@@ -56,7 +56,8 @@ pub struct CalibrateArgs {
     friction_reading: String,
     /// Packings of repeated design points (Table 8's five centre points): shared (each repeat
     /// at seeds 1..N, identical runs) or distinct (the i-th repeat at seeds i·N+1..i·N+N, its
-    /// own packing as in EDEM: gives the Box–Behnken fit a pure error).
+    /// own packing as in EDEM; only i·N+1 outside --seed-subset: gives the Box–Behnken fit a
+    /// pure error).
     #[arg(long, default_value = "shared")]
     replicate_packings: String,
 }

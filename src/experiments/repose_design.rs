@@ -313,7 +313,16 @@ pub fn run_design(
         match done {
             Some(path) => {
                 let record = read_record(&path).and_then(|r| {
-                    if r.scale == preset.name {
+                    if r.id != run.id || r.seed != *seed {
+                        Err(SandfishError::invalid(
+                            "calibrate.out",
+                            path.display(),
+                            format!(
+                                "the record of run {} seed {seed} (found run {} seed {})",
+                                run.id, r.id, r.seed
+                            ),
+                        ))
+                    } else if r.scale == preset.name {
                         Ok(r)
                     } else {
                         Err(SandfishError::invalid(
@@ -393,6 +402,8 @@ fn poisoned<T>(_: std::sync::PoisonError<T>) -> SandfishError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
     pub run: DesignRun,
+    /// Packing seeds of its records, ascending (with or without an angle).
+    pub seeds: Vec<u64>,
     /// Angles per seed (degrees), in seed order.
     pub angles_deg: Vec<f64>,
     /// Mean over seeds (degrees).
@@ -433,6 +444,7 @@ pub fn summarize(design: &[DesignRun], records: &[RunRecord]) -> Vec<RunSummary>
                 return None;
             }
             mine.sort_by_key(|r| r.seed);
+            let seeds: Vec<u64> = mine.iter().map(|r| r.seed).collect();
             let failed = mine.iter().filter(|r| !r.angle_deg.is_finite()).count();
             let pile_heights_m: Vec<f64> = mine.iter().map(|r| r.pile_height_m).collect();
             let angles_deg: Vec<f64> = mine
@@ -443,6 +455,7 @@ pub fn summarize(design: &[DesignRun], records: &[RunRecord]) -> Vec<RunSummary>
             if angles_deg.is_empty() {
                 return Some(RunSummary {
                     run: run.clone(),
+                    seeds,
                     angles_deg,
                     mean_deg: f64::NAN,
                     seed_sd_deg: None,
@@ -463,6 +476,7 @@ pub fn summarize(design: &[DesignRun], records: &[RunRecord]) -> Vec<RunSummary>
             });
             Some(RunSummary {
                 run: run.clone(),
+                seeds,
                 at_rest: mine.iter().all(|r| r.at_rest),
                 failed_seeds: failed,
                 pile_heights_m,
@@ -748,7 +762,7 @@ pub fn parity_plot(summaries: &[RunSummary], scale: &str) -> LinePlot {
     plot
 }
 
-/// Which design runs get the extra packing seeds 2..n.
+/// Which design runs get all the packing seeds (the others run at their first seed only).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum SeedSubset {
     /// Every run.
@@ -798,9 +812,10 @@ pub fn check_run_ids(field: &str, ids: &[String]) -> Result<()> {
 #[derive(Debug, Clone)]
 pub struct CalibrateConfig {
     pub preset: ReposePreset,
-    /// Packing seeds 1..=seeds.
+    /// Packing seeds per run: 1..=seeds (a repeat under [`ReplicatePackings::Distinct`]:
+    /// shifted, see there).
     pub seeds: u64,
-    /// Runs that get seeds 2..=seeds (all runs get seed 1).
+    /// Runs that get all `seeds` seeds; the others run at their first seed only.
     pub seed_subset: SeedSubset,
     /// Only these design runs (ids as in the table; None: all 46 and the Table 9 set). The
     /// agreement is then over the runs made; the paper's analysis needs all of them.
@@ -830,7 +845,8 @@ pub enum ReplicatePackings {
     /// Every run uses packing seeds 1..=n (the committed tables): repeats are identical.
     Shared,
     /// The i-th repeat of a set within its table (i = 0, 1, ...; design order) uses packing
-    /// seeds i·n + 1 ..= i·n + n, so each repeat is its own random packing, as in EDEM.
+    /// seeds i·n + 1 ..= i·n + n (only i·n + 1 if it is not in the seed subset), so each repeat
+    /// is its own random packing, as in EDEM.
     Distinct,
 }
 
@@ -929,8 +945,8 @@ pub type DesignTask = (DesignRun, u64);
 
 /// The design runs `config` selects (K already × `surface_energy_factor`) and the (run, seed)
 /// tasks in execution order: the Table 9 set at every seed first (the headline number), then
-/// seed 1 of every other run, then the other seeds of the subset, so that an interrupted table
-/// keeps the most useful part.
+/// the first seed of every other run, then the other seeds of the subset, so that an
+/// interrupted table keeps the most useful part.
 pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<DesignTask>)> {
     if config.seeds == 0 {
         return Err(SandfishError::invalid("calibrate.seeds", 0, ">= 1"));
@@ -981,8 +997,19 @@ pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<Des
         ReplicatePackings::Shared => vec![0; others.len()],
         ReplicatePackings::Distinct => others
             .iter()
-            .map(|run| repeats[&run.id] * config.seeds)
-            .collect(),
+            .map(|run| {
+                repeats[&run.id]
+                    .checked_mul(config.seeds)
+                    .filter(|o| o.checked_add(config.seeds).is_some())
+                    .ok_or_else(|| {
+                        SandfishError::invalid(
+                            "calibrate.seeds",
+                            config.seeds,
+                            "small enough that every repeat's seeds fit in 64 bits",
+                        )
+                    })
+            })
+            .collect::<Result<_>>()?,
     };
     tasks.extend(
         others
@@ -1140,7 +1167,7 @@ impl CalibrateOutcome {
         }
         match &self.verification {
             Some(v) => md.push_str(&format!(
-                "\nVerification run at the best 53° solution (other factors at the centre levels; records runs/{}_seed*.csv): {:.2}° ({} seed(s)), {:+.2}° from 53°.\n",
+                "\nVerification run at the best 53° solution (other factors at the centre levels; run `{}`): {:.2}° ({} seed(s)), {:+.2}° from 53°.\n",
                 v.run.id,
                 v.mean_deg,
                 v.angles_deg.len(),
@@ -1168,6 +1195,7 @@ mod tests {
                 factors: ReposeFactors::table9(),
                 paper_angle_deg: Some(paper),
             },
+            seeds: vec![1],
             angles_deg: vec![ours].into_iter().filter(|a| a.is_finite()).collect(),
             mean_deg: ours,
             seed_sd_deg: None,
@@ -1263,10 +1291,58 @@ mod tests {
     }
 
     #[test]
+    fn a_record_read_back_must_be_the_tasks_own() {
+        // A record renamed by hand (e.g. an old verify_seed1.csv under a new name) still says
+        // which run and seed it is; it is refused, not silently dropped from the summary.
+        let dir = std::env::temp_dir().join(format!("sandfish_record_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let preset = ReposePreset::quick();
+        let run = paper_design().unwrap().remove(0);
+        let record = RunRecord {
+            id: "verify".into(),
+            seed: 1,
+            scale: preset.name.clone(),
+            angle_deg: 30.0,
+            angle_se_deg: 0.1,
+            sector_sd_deg: 0.2,
+            left_deg: 30.0,
+            right_deg: 30.0,
+            pile_height_m: 0.02,
+            at_rest: true,
+            particles: 680,
+            time_step_s: 5e-6,
+            steps: 1,
+            wall_s: 1.0,
+            us_per_particle_step: 0.1,
+            note: String::new(),
+        };
+        std::fs::create_dir_all(dir.join("runs")).unwrap();
+        let path = record_path(&dir, &run.id, 1);
+        std::fs::write(&path, record_csv(&record).unwrap()).unwrap();
+        let options = RunnerOptions {
+            out_dir: Some(dir.clone()),
+            jobs: 1,
+            progress: false,
+        };
+        let err = run_design(&[(run.clone(), 1)], &preset, &options).unwrap_err();
+        assert!(err.to_string().contains("found run verify seed 1"), "{err}");
+        // The same record under its own id is read back as it is.
+        let own = RunRecord {
+            id: run.id.clone(),
+            ..record
+        };
+        std::fs::write(&path, record_csv(&own).unwrap()).unwrap();
+        let back = run_design(&[(run, 1)], &preset, &options).unwrap();
+        assert_eq!(back, vec![own]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn verification_id_is_the_fnv_hash_of_the_exact_factors() {
         // Pinned, so that the record name of a verification is the same on every machine; the
-        // value is FNV-1a of the Debug line `table9 ReposeFactors { .. }` of
-        // validation/repose_quick/runs/inputs.txt, computed independently in Python.
+        // value is FNV-1a of the text after `table9 ` on the table9 line of
+        // validation/repose_quick/runs/inputs.txt (the factors' Debug text), computed
+        // independently in Python.
         let table9 = table9_run().factors;
         assert_eq!(verification_id(&table9), "verify-a58f1b8075addd94");
         let mut nudged = table9;

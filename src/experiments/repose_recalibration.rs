@@ -32,16 +32,23 @@ pub struct Recalibration {
     /// Eq. (5) refitted to sandfish's Table 8 angles (actual units).
     pub fit: QuadraticFit,
     /// Its ANOVA (the statistics the paper quotes under eq. (5), and the lack-of-fit test when
-    /// the centre-point replicates differ: `calibrate --replicate-packings distinct`).
-    pub anova: ModelAnova,
+    /// the centre-point replicates are independent packings: `calibrate --replicate-packings
+    /// distinct`), or why it could not be computed (e.g. every angle equal).
+    pub anova: std::result::Result<ModelAnova, String>,
+    /// Whether two replicates of a Box–Behnken point share a packing seed. Their angles are
+    /// then not independent repeats, so they give no pure error: the lack-of-fit test is
+    /// dropped from `anova` (a shared seed averaged with other seeds would fake one).
+    pub replicates_share_packings: bool,
     /// Settings of D, E, F, G predicted to give 53°, best first.
     pub solutions: Vec<InverseSolution>,
 }
 
+fn summary_of<'a>(summaries: &'a [RunSummary], id: &str) -> Option<&'a RunSummary> {
+    summaries.iter().find(|s| s.run.id == id)
+}
+
 fn angle_of(summaries: &[RunSummary], id: &str) -> Result<f64> {
-    summaries
-        .iter()
-        .find(|s| s.run.id == id)
+    summary_of(summaries, id)
         .map(|s| s.mean_deg)
         .filter(|a| a.is_finite())
         .ok_or_else(|| {
@@ -83,7 +90,20 @@ pub fn recalibrate(summaries: &[RunSummary]) -> Result<Recalibration> {
         .map(|r| angle_of(summaries, &format!("bbd{r:02}")))
         .collect::<Result<_>>()?;
     let fit = fit_quadratic(&chain::RSM_FACTORS, &x, &bbd_y)?;
-    let anova = model_anova(&x, &bbd_y, &fit.least_squares)?;
+    let bbd_seeds: Vec<&[u64]> = (1..=x.len())
+        .map(|r| summary_of(summaries, &format!("bbd{r:02}")).map_or(&[][..], |s| &s.seeds[..]))
+        .collect();
+    let replicates_share_packings = (0..x.len()).any(|i| {
+        (0..i).any(|j| x[i] == x[j] && bbd_seeds[i].iter().any(|s| bbd_seeds[j].contains(s)))
+    });
+    let anova = model_anova(&x, &bbd_y, &fit.least_squares)
+        .map(|mut a| {
+            if replicates_share_packings {
+                a.lack_of_fit = None;
+            }
+            a
+        })
+        .map_err(|e| e.to_string());
     let ranges: Vec<FactorRange> = chain::bbd_ranges()?;
     let target = chain::TARGET_REPOSE_DEG;
     let desirability = TargetDesirability::new(target - 10.0, target, target + 10.0)?;
@@ -100,6 +120,7 @@ pub fn recalibrate(summaries: &[RunSummary]) -> Result<Recalibration> {
         closest_climbing_run,
         fit,
         anova,
+        replicates_share_packings,
         solutions,
     })
 }
@@ -123,18 +144,27 @@ impl Recalibration {
     /// The fit statistics of sandfish's refit beside the same ANOVA of the paper's Table 8
     /// angles and the values printed under eq. (5).
     fn anova_markdown(&self) -> Result<String> {
+        let s = match &self.anova {
+            Ok(a) => a,
+            Err(e) => return Ok(format!("\n**ANOVA of the refit**: not computed ({e}).\n")),
+        };
         let paper = chain::refit_anova()?;
         let printed = |name: &str| chain::paper_statistic(name).map(|v| format!("{v}"));
+        let no_pure_error = if self.replicates_share_packings {
+            "– (the centre-point replicates share packing seeds, so they are not independent \
+             repeats: `--replicate-packings distinct`)"
+        } else {
+            "– (no pure error: the centre-point replicates are identical)"
+        };
         let lack_of_fit = |a: &ModelAnova| {
-            a.lack_of_fit.as_ref().map_or(
-                "– (no pure error: the centre-point replicates are identical)".to_string(),
-                |l| {
+            a.lack_of_fit
+                .as_ref()
+                .map_or(no_pure_error.to_string(), |l| {
                     format!(
                         "F({}, {}) = {:.2}, p = {:.3}",
                         l.df_lack_of_fit, l.df_pure_error, l.f_value, l.p_value
                     )
-                },
-            )
+                })
         };
         let row = |name: &str, s: f64, p: f64, printed: String| {
             vec![
@@ -144,7 +174,7 @@ impl Recalibration {
                 printed,
             ]
         };
-        let (s, p) = (&self.anova, &paper);
+        let p = &paper;
         let rows = vec![
             row("R²", s.r_squared, p.r_squared, printed("r_squared")?),
             row(
