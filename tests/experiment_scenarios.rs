@@ -126,7 +126,7 @@ fn repose_presets_keep_the_values_of_the_rust_constructors() {
     );
     assert_eq!(
         ReposePreset::reference(),
-        repose_expected("reference", 1.15, TimeStepRule::StabilityFraction(0.5), 8)
+        repose_expected("reference", 1.1, TimeStepRule::StabilityFraction(0.5), 8)
     );
     assert_eq!(
         ReposePreset::paper(),

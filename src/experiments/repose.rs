@@ -312,7 +312,8 @@ impl ReposePreset {
         embedded_repose(REPOSE_QUICK_TOML).preset
     }
 
-    /// `reference`: k = 1.15 (1.15/2.3/3.45 mm), step at 0.5 of the stability bound.
+    /// `reference`: k = 1.1 (1.1/2.2/3.3 mm), step at 0.5 of the stability bound (k = 1.15
+    /// before session 6: validation/repose_reference/scenario.toml).
     /// The parse of `validation/scenarios/experiments/repose_reference.toml`.
     pub fn reference() -> Self {
         embedded_repose(REPOSE_REFERENCE_TOML).preset
