@@ -85,7 +85,7 @@ fn config(seeds: u64, seed_subset: SeedSubset, only_runs: Option<&[&str]>) -> Ca
             jobs: 1,
             progress: false,
         },
-        verify: false,
+        verify_seeds: 0,
         surface_energy_factor: 1.0,
         friction_reading: FrictionReading::AsPrinted,
         replicate_packings: ReplicatePackings::Shared,

@@ -45,8 +45,12 @@ pub struct CalibrateArgs {
     #[arg(long, default_value_t = 2)]
     jobs: usize,
     /// Skip the verification run at the recalibrated 53° solution.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "verify_seeds")]
     no_verify: bool,
+    /// Packing seeds 1..=N of the verification run [default: --seeds]. Seeds already in the
+    /// folder are read back, so raising N on a finished folder runs only the new seeds.
+    #[arg(long)]
+    verify_seeds: Option<u64>,
     /// Multiply every run's surface energy K by this (investigation: 0 = no cohesion).
     #[arg(long, default_value_t = 1.0)]
     surface_energy_factor: f64,
@@ -100,13 +104,17 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
             jobs: args.jobs,
             progress: true,
         },
-        verify: !args.no_verify,
+        verify_seeds: if args.no_verify {
+            0
+        } else {
+            args.verify_seeds.unwrap_or(args.seeds)
+        },
         surface_energy_factor: args.surface_energy_factor,
         friction_reading,
         replicate_packings,
     })?;
     let md = format!(
-        "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{} --jobs {} \
+        "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{}{} --jobs {} \
          --surface-energy-factor {} --friction-reading {} --replicate-packings {}\n\n\
          Runs: {} simulations, {:.0} s of wall time summed over their own clocks (recorded in \
          {}/runs, kept when a finished run is read back); wall time of this invocation: {:.0} s \
@@ -117,6 +125,11 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         args.runs
             .as_ref()
             .map_or(String::new(), |ids| format!(" --runs {}", ids.join(","))),
+        match (args.no_verify, args.verify_seeds) {
+            (true, _) => " --no-verify".to_string(),
+            (false, Some(n)) => format!(" --verify-seeds {n}"),
+            (false, None) => String::new(),
+        },
         args.jobs,
         args.surface_energy_factor,
         args.friction_reading,

@@ -821,8 +821,9 @@ pub struct CalibrateConfig {
     /// agreement is then over the runs made; the paper's analysis needs all of them.
     pub only_runs: Option<Vec<String>>,
     pub runner: RunnerOptions,
-    /// Also run the verification at the inverse-calibration solution (seed 1..=seeds).
-    pub verify: bool,
+    /// Packing seeds 1..=verify_seeds of the verification run at the inverse-calibration
+    /// solution; 0: no verification.
+    pub verify_seeds: u64,
     /// Every run's surface energy K × this (1: the paper's values). An investigation switch
     /// (docs/repose.md, "Results and investigation"): 0 runs the 46 sets without cohesion, to
     /// separate the frictional response from the JKR one. The tables show the scaled K.
@@ -1043,7 +1044,7 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
     let recalibration =
         super::repose_recalibration::recalibrate(&summaries).map_err(|e| e.to_string());
     let mut verification = None;
-    if config.verify
+    if config.verify_seeds > 0
         && let Ok(rc) = &recalibration
         && let Some(mut factors) = rc.verification_factors()
     {
@@ -1056,7 +1057,9 @@ pub fn calibrate(config: &CalibrateConfig) -> Result<CalibrateOutcome> {
             factors,
             paper_angle_deg: Some(crate::calibration::paper_chain::TARGET_REPOSE_DEG),
         };
-        let vtasks: Vec<(DesignRun, u64)> = (1..=config.seeds).map(|s| (run.clone(), s)).collect();
+        let vtasks: Vec<(DesignRun, u64)> = (1..=config.verify_seeds)
+            .map(|s| (run.clone(), s))
+            .collect();
         let vrecords = run_design(&vtasks, &config.preset, &config.runner)?;
         verification = summarize(std::slice::from_ref(&run), &vrecords)
             .into_iter()
@@ -1108,10 +1111,38 @@ fn table9_sentence(t: &RunSummary) -> String {
     }
     let seeds: Vec<String> = t.angles_deg.iter().map(|a| format!("{a:.2}°")).collect();
     format!(
-        "Table 9 set: sandfish {:.2}° (seeds: {}{failed}), measured {target}°: difference {:+.2}° (target: within 2°).\n\n",
+        "Table 9 set: sandfish {:.2}° (seeds: {}{failed}), measured {target}°: difference {:+.2}° (target: within 2°; {}).\n\n",
         t.mean_deg,
         seeds.join(", "),
-        t.mean_deg - target
+        t.mean_deg - target,
+        target_verdict(&t.angles_deg)
+    )
+}
+
+/// Half width of the repose target: within 2° of the measured 53°.
+pub const TARGET_TOLERANCE_DEG: f64 = 2.0;
+
+/// Whether the mean angle over packing seeds is within [`TARGET_TOLERANCE_DEG`] of 53°, judged
+/// by the 95 % Student-t interval of the mean (`analysis::window_stats::t_interval`): within when
+/// the whole interval is inside 53 ± 2°, outside when none of it is, otherwise not resolved by
+/// the seeds run. With one seed there is no interval, and no verdict.
+pub fn target_verdict(angles_deg: &[f64]) -> String {
+    let target = crate::calibration::paper_chain::TARGET_REPOSE_DEG;
+    let (lo, hi) = (target - TARGET_TOLERANCE_DEG, target + TARGET_TOLERANCE_DEG);
+    let Ok(ci) = crate::analysis::window_stats::t_interval(angles_deg, 0.95) else {
+        return format!("{} seed: no interval, no verdict", angles_deg.len());
+    };
+    let (a, b) = (ci.mean - ci.half_width, ci.mean + ci.half_width);
+    let verdict = if a >= lo && b <= hi {
+        "within the target"
+    } else if b < lo || a > hi {
+        "outside the target"
+    } else {
+        "not resolved by these seeds"
+    };
+    format!(
+        "sd {:.2}° over {} seeds, 95 % interval of the mean {a:.2}–{b:.2}°: {verdict}",
+        ci.sd, ci.n
     )
 }
 
@@ -1167,11 +1198,21 @@ impl CalibrateOutcome {
         }
         match &self.verification {
             Some(v) => md.push_str(&format!(
-                "\nVerification run at the best 53° solution (other factors at the centre levels; run `{}`): {:.2}° ({} seed(s)), {:+.2}° from 53°.\n",
+                "\nVerification run at the best 53° solution (other factors at the centre levels; run `{}`): {:.2}° (seeds: {}{}), {:+.2}° from 53° ({}).\n",
                 v.run.id,
                 v.mean_deg,
-                v.angles_deg.len(),
-                v.mean_deg - 53.0
+                v.angles_deg
+                    .iter()
+                    .map(|a| format!("{a:.2}°"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if v.failed_seeds > 0 {
+                    format!("; {} seed(s) without angle", v.failed_seeds)
+                } else {
+                    String::new()
+                },
+                v.mean_deg - crate::calibration::paper_chain::TARGET_REPOSE_DEG,
+                target_verdict(&v.angles_deg)
             )),
             None if self.recalibration.is_err() => md.push_str(
                 "\nNo verification run: the analysis above did not run, so there is no 53° solution.\n",
@@ -1335,6 +1376,29 @@ mod tests {
         let back = run_design(&[(run, 1)], &preset, &options).unwrap();
         assert_eq!(back, vec![own]);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn target_verdict_judges_the_95_percent_interval_against_53_plus_minus_2() {
+        // Mean 53, sd 0.5 over 10 seeds: t(0.975, 9) = 2.262, half width 0.358: inside 51–55.
+        let tight: Vec<f64> = (0..10)
+            .map(|i| 53.0 + if i % 2 == 0 { 0.5 } else { -0.5 } * 1.0541)
+            .collect();
+        assert!(
+            target_verdict(&tight).ends_with("within the target"),
+            "{}",
+            target_verdict(&tight)
+        );
+        // Mean 58, same spread: the whole interval above 55.
+        let high: Vec<f64> = tight.iter().map(|a| a + 5.0).collect();
+        assert!(target_verdict(&high).ends_with("outside the target"));
+        // Session 6's verification (53.63, 55.46, 57.46): mean 55.52, sd 1.92, half width
+        // 4.303 · 1.92/√3 = 4.76: the interval 50.8–60.3° straddles 55.
+        let three = [53.63, 55.46, 57.46];
+        let v = target_verdict(&three);
+        assert!(v.ends_with("not resolved by these seeds"), "{v}");
+        assert!(v.contains("50.76–60.28°"), "{v}");
+        assert!(target_verdict(&[53.0]).contains("no verdict"));
     }
 
     #[test]

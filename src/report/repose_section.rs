@@ -29,7 +29,7 @@ pub fn section() -> Result<Section> {
             jobs: 2,
             progress: true,
         },
-        verify: true,
+        verify_seeds: REPORT_SEEDS,
         surface_energy_factor: 1.0,
         friction_reading: FrictionReading::AsPrinted,
         replicate_packings: ReplicatePackings::Shared,
