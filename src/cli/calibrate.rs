@@ -47,8 +47,8 @@ pub struct CalibrateArgs {
     /// Skip the verification run at the recalibrated 53° solution.
     #[arg(long, conflicts_with = "verify_seeds")]
     no_verify: bool,
-    /// Packing seeds 1..=N of the verification run [default: --seeds]. Seeds already in the
-    /// folder are read back, so raising N on a finished folder runs only the new seeds.
+    /// Packing seeds 1..=N of the verification run (0: none) [default: --seeds]. Seeds already
+    /// in the folder are read back, so raising N on a finished folder runs only the new seeds.
     #[arg(long)]
     verify_seeds: Option<u64>,
     /// Multiply every run's surface energy K by this (investigation: 0 = no cohesion).
