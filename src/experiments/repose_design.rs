@@ -1099,14 +1099,9 @@ fn table9_sentence(t: &RunSummary) -> String {
         String::new()
     };
     if t.angles_deg.is_empty() {
-        let tops: Vec<String> = t
-            .pile_heights_m
-            .iter()
-            .map(|h| format!("{:.1} mm", h * 1e3))
-            .collect();
         return format!(
             "Table 9 set: no angle at any seed (the column stands; tops {}), measured {target}°: not comparable (target: within 2°).\n\n",
-            tops.join(", ")
+            column_tops(&t.pile_heights_m)
         );
     }
     let seeds: Vec<String> = t.angles_deg.iter().map(|a| format!("{a:.2}°")).collect();
@@ -1117,6 +1112,15 @@ fn table9_sentence(t: &RunSummary) -> String {
         t.mean_deg - target,
         target_verdict(&t.angles_deg)
     )
+}
+
+/// Column tops per seed in mm, e.g. `45.4 mm, 45.9 mm`.
+fn column_tops(pile_heights_m: &[f64]) -> String {
+    pile_heights_m
+        .iter()
+        .map(|h| format!("{:.1} mm", h * 1e3))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Half width of the repose target: within 2° of the measured 53°.
@@ -1130,7 +1134,10 @@ pub fn target_verdict(angles_deg: &[f64]) -> String {
     let target = crate::calibration::paper_chain::TARGET_REPOSE_DEG;
     let (lo, hi) = (target - TARGET_TOLERANCE_DEG, target + TARGET_TOLERANCE_DEG);
     let Ok(ci) = crate::analysis::window_stats::t_interval(angles_deg, 0.95) else {
-        return format!("{} seed: no interval, no verdict", angles_deg.len());
+        return format!(
+            "{} seed(s) with an angle: no interval, no verdict",
+            angles_deg.len()
+        );
     };
     let (a, b) = (ci.mean - ci.half_width, ci.mean + ci.half_width);
     let verdict = if a >= lo && b <= hi {
@@ -1197,6 +1204,11 @@ impl CalibrateOutcome {
             )),
         }
         match &self.verification {
+            Some(v) if v.angles_deg.is_empty() => md.push_str(&format!(
+                "\nVerification run at the best 53° solution (other factors at the centre levels; run `{}`): no angle at any seed (the column stands; tops {}).\n",
+                v.run.id,
+                column_tops(&v.pile_heights_m)
+            )),
             Some(v) => md.push_str(&format!(
                 "\nVerification run at the best 53° solution (other factors at the centre levels; run `{}`): {:.2}° (seeds: {}{}), {:+.2}° from 53° ({}).\n",
                 v.run.id,
@@ -1379,11 +1391,37 @@ mod tests {
     }
 
     #[test]
+    fn verification_line_names_a_standing_column_and_gives_the_verdict_for_a_pile() {
+        let outcome = |v: RunSummary| CalibrateOutcome {
+            summaries: vec![],
+            agreement: None,
+            rank_agreement: None,
+            table9: None,
+            recalibration: Err("not run".into()),
+            verification: Some(v),
+            records: vec![],
+        };
+        let md = outcome(summary(53.0, f64::NAN)).markdown(&ReposePreset::quick());
+        assert!(
+            md.contains("no angle at any seed (the column stands; tops 20.0 mm)"),
+            "{md}"
+        );
+        assert!(!md.contains("NaN"), "{md}");
+        let mut pile = summary(53.0, 55.0);
+        pile.angles_deg = vec![54.0, 55.0, 56.0];
+        let md = outcome(pile).markdown(&ReposePreset::quick());
+        assert!(
+            md.contains("55.00° (seeds: 54.00°, 55.00°, 56.00°), +2.00° from 53°"),
+            "{md}"
+        );
+        assert!(md.contains("not resolved by these seeds"), "{md}");
+    }
+
+    #[test]
     fn target_verdict_judges_the_95_percent_interval_against_53_plus_minus_2() {
-        // Mean 53, sd 0.5 over 10 seeds: t(0.975, 9) = 2.262, half width 0.358: inside 51–55.
-        let tight: Vec<f64> = (0..10)
-            .map(|i| 53.0 + if i % 2 == 0 { 0.5 } else { -0.5 } * 1.0541)
-            .collect();
+        // 52.5 and 53.5, five times each: mean 53, sd 0.5·√(10/9) = 0.527, t(0.975, 9) = 2.262,
+        // half width 2.262 · 0.527/√10 = 0.377: inside 51–55.
+        let tight: Vec<f64> = [52.5, 53.5].repeat(5);
         assert!(
             target_verdict(&tight).ends_with("within the target"),
             "{}",
@@ -1399,6 +1437,7 @@ mod tests {
         assert!(v.ends_with("not resolved by these seeds"), "{v}");
         assert!(v.contains("50.76–60.28°"), "{v}");
         assert!(target_verdict(&[53.0]).contains("no verdict"));
+        assert!(target_verdict(&[]).starts_with("0 seed(s) with an angle"));
     }
 
     #[test]
