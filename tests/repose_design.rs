@@ -5,8 +5,8 @@
 
 use sandfish::experiments::repose::{ReposeFactors, ReposePreset};
 use sandfish::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
-    design_tasks, paper_design, table9_run,
+    CalibrateConfig, FrictionReading, MAX_SEEDS, ReplicatePackings, RunnerOptions, SeedSubset,
+    calibrate, design_tasks, paper_design, table9_run,
 };
 use sandfish::paper::calibration_tables::table4_factor_levels;
 
@@ -205,6 +205,19 @@ fn unknown_run_ids_and_bad_factors_are_refused_before_any_simulation() {
             "pb13",
         ),
         (config(0, SeedSubset::All, None), "calibrate.seeds", "0"),
+        (
+            config(u64::MAX, SeedSubset::All, None),
+            "calibrate.seeds",
+            "18446744073709551615",
+        ),
+        (
+            CalibrateConfig {
+                verify_seeds: MAX_SEEDS + 1,
+                ..config(1, SeedSubset::All, None)
+            },
+            "calibrate.verify_seeds",
+            "10001",
+        ),
     ] {
         let message = design_tasks(&cfg).unwrap_err().to_string();
         assert!(

@@ -27,7 +27,8 @@ pub struct CalibrateArgs {
     /// --seeds the seeds). Its `name` labels the results; resuming checks it.
     #[arg(long, conflicts_with = "scale")]
     scenario: Option<PathBuf>,
-    /// Packing seeds per run: 1..=N (shifted for repeats under --replicate-packings distinct).
+    /// Packing seeds per run: 1..=N, N ≤ 10 000 (shifted for repeats under --replicate-packings
+    /// distinct).
     #[arg(long, default_value_t = 3)]
     seeds: u64,
     /// Runs that get all N seeds (the others run at their first): all, pb (12 PB runs + Table
@@ -47,7 +48,7 @@ pub struct CalibrateArgs {
     /// Skip the verification run at the recalibrated 53° solution.
     #[arg(long, conflicts_with = "verify_seeds")]
     no_verify: bool,
-    /// Packing seeds 1..=N of the verification run (0: none) [default: --seeds]. Seeds already
+    /// Packing seeds 1..=N of the verification run (0: none, N ≤ 10 000) [default: --seeds]. Seeds already
     /// in the folder are read back, so raising N on a finished folder runs only the new seeds.
     #[arg(long)]
     verify_seeds: Option<u64>,

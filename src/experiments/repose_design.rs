@@ -944,13 +944,29 @@ pub struct CalibrateOutcome {
 /// One simulation of a calibration table: a design run at a packing seed.
 pub type DesignTask = (DesignRun, u64);
 
+/// Most packing seeds per run (`--seeds`, `--verify-seeds`): at a minute or more per
+/// simulation, 10 000 seeds are already weeks of CPU; a larger count is a typing error, refused
+/// before any task list is built (instead of an allocation failure).
+pub const MAX_SEEDS: u64 = 10_000;
+
 /// The design runs `config` selects (K already × `surface_energy_factor`) and the (run, seed)
 /// tasks in execution order: the Table 9 set at every seed first (the headline number), then
 /// the first seed of every other run, then the other seeds of the subset, so that an
 /// interrupted table keeps the most useful part.
 pub fn design_tasks(config: &CalibrateConfig) -> Result<(Vec<DesignRun>, Vec<DesignTask>)> {
-    if config.seeds == 0 {
-        return Err(SandfishError::invalid("calibrate.seeds", 0, ">= 1"));
+    if !(1..=MAX_SEEDS).contains(&config.seeds) {
+        return Err(SandfishError::invalid(
+            "calibrate.seeds",
+            config.seeds,
+            format!("1 ..= {MAX_SEEDS}"),
+        ));
+    }
+    if config.verify_seeds > MAX_SEEDS {
+        return Err(SandfishError::invalid(
+            "calibrate.verify_seeds",
+            config.verify_seeds,
+            format!("0 ..= {MAX_SEEDS}"),
+        ));
     }
     let k_factor = config.surface_energy_factor;
     if !(k_factor.is_finite() && k_factor >= 0.0) {
