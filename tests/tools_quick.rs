@@ -132,7 +132,7 @@ fn drag_reduction_snapshot() {
 fn swing_mean() -> &'static sandfish::experiments::swing::SwingMean {
     let ens = study().swing.as_ref().expect("swing requested");
     // Measured: seed 4 stops on the 30 % guard at step 32 205 (0.41 s), a 6 mm and a 3 mm grain
-    // 5–9 mm outside the body's sweep near the surface (docs/tools-in-soil.md §7.5); the others
+    // 5–9 mm outside the body's sweep at the body's depth (docs/tools-in-soil.md §7.5); the others
     // complete.
     assert!(
         ens.runs.len() >= MIN_TOOL_SEEDS,

@@ -42,9 +42,11 @@ pub const POUR_MAX_OVERLAP_FRACTION: f64 = 0.35;
 /// Soil bin and soil of one preset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SoilBinSpec {
-    /// Inner length (x), width (y) of the bin (m); the bed fills it to about `bed_height_m`.
+    /// Inner length (x), width (y) of the bin (m).
     pub length_m: f64,
     pub width_m: f64,
+    /// Nominal bed height (m): the fill is 1.5 × this high. The cohesive Table 9 beds settle
+    /// loose and stand at 1.25–1.30 × this; tools are placed from the measured surface.
     pub bed_height_m: f64,
     /// Coarse-graining factor k (diameters × k, fixed-apparatus rule).
     pub coarse_grain_k: f64,
@@ -196,7 +198,8 @@ pub fn bin_world_builder(
 /// every 0.01 s of simulated time.
 pub fn settle_bed(spec: &SoilBinSpec, progress: &mut dyn FnMut(f64, f64)) -> Result<SettledBed> {
     let model = spec.soil_model()?;
-    // RSA at φ = 0.38 settles to φ ≈ 0.55–0.6: fill 1.5 × the target height.
+    // RSA at φ = 0.38 over 1.5 × the nominal height: a cohesionless bed would settle to
+    // φ ≈ 0.55–0.6, i.e. about that height; the cohesive Table 9 beds stop at φ_bulk ≈ 0.44.
     let fill_height = spec.bed_height_m * 1.5;
     let packing = fill_region(&FillSpec {
         distribution: model.distribution.clone(),

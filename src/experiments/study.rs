@@ -315,9 +315,17 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                             let outcome =
                                 match run_swing(preset, &bed, &swing_model, vtk, &mut publish) {
                                     Ok(run) => Ok((seed, Ok((run, bed)))),
-                                    Err(SandfishError::Simulation { message }) => {
-                                        Ok((seed, Err(message)))
-                                    }
+                                    // Where the body was in this bed: the guard names the
+                                    // pinched pair's centres, this says how deep they are.
+                                    Err(SandfishError::Simulation { message }) => Ok((
+                                        seed,
+                                        Err(format!(
+                                            "bed surface at z = {:.1} mm, body origin at z = \
+                                             {:.1} mm; {message}",
+                                            bed.surface_z_m * 1e3,
+                                            (bed.surface_z_m - preset.body_depth_m) * 1e3
+                                        )),
+                                    )),
                                     Err(e) => Err(e),
                                 };
                             fraction.store(1f64.to_bits(), Ordering::Relaxed);

@@ -104,7 +104,7 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
         md,
         "Preset `{}`: tools at {} × paper size, wedge tip {} mm below the surface, speed {} m/s, \
          run {} s, stable window {}–{} s ({} blocks), seeds {:?}; bin {} × {} mm, bed surface \
-         at {:.1}–{:.1} mm; soil G = {} MPa; time step {:.3e} s. Set-up and choices: \
+         at z = {}; soil G = {} MPa; time step {:.3e} s. Set-up and choices: \
          docs/tools-in-soil.md.\n",
         p.name,
         p.tool_scale,
@@ -117,16 +117,7 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
         p.seeds,
         p.bin.length_m * 1e3,
         p.bin.width_m * 1e3,
-        study
-            .beds
-            .iter()
-            .map(|b| b.1.surface_z_m * 1e3)
-            .fold(f64::INFINITY, f64::min),
-        study
-            .beds
-            .iter()
-            .map(|b| b.1.surface_z_m * 1e3)
-            .fold(0.0, f64::max),
+        mm_range(study.beds.iter().map(|b| b.1.surface_z_m)),
         p.bin.soil_shear_modulus_pa / 1e6,
         study.model.time_step_s,
     );
@@ -603,6 +594,19 @@ pub fn render(study: &ToolStudy) -> Result<Section> {
     })
 }
 
+/// The range of heights (m) as "min–max mm", one decimal; one value alone if they are equal.
+fn mm_range(heights_m: impl Iterator<Item = f64>) -> String {
+    let (lo, hi) = heights_m.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| {
+        (lo.min(z), hi.max(z))
+    });
+    let (lo, hi) = (format!("{:.1}", lo * 1e3), format!("{:.1}", hi * 1e3));
+    if lo == hi {
+        format!("{lo} mm")
+    } else {
+        format!("{lo}–{hi} mm")
+    }
+}
+
 /// The swing subsection: per-seed fits, the seed mean, Figure 8's verdict on the mean, the
 /// plot of the mean and the CSVs (every sample of every seed; the binned mean).
 fn swing_markdown(
@@ -630,8 +634,9 @@ fn swing_markdown(
     let _ = writeln!(
         md,
         "Body at {} × the generated size (A/λ = {}), swimming by eq. (1): wave speed {} m/s \
-         (v/λ = {:.3} Hz), advance (1 − {}) × v, amplitude ramped in over {} s; {} mm deep in a \
-         {:.0} × {:.0} mm bed of {} grains, at packing seeds {}. Lateral pressure on the left and \
+         (v/λ = {:.3} Hz), advance (1 − {}) × v, amplitude ramped in over {} s; origin {} mm below \
+         the bed surface (surface at z = {}) in a {:.0} × {:.0} mm bed of {} grains, at packing \
+         seeds {}. Lateral pressure on the left and \
          right flanks of the front λ/4 (head cheeks and neck), sampled every 4 steps, as means \
          over 1/16-period bins from {} s ({:.1} periods); each seed is fitted, and so is the seed \
          mean of the binned series, which the verdict uses (docs/tools-in-soil.md §7).\n",
@@ -642,6 +647,7 @@ fn swing_markdown(
         p.swing_slip,
         p.swing_ramp_s,
         p.body_depth_m * 1e3,
+        mm_range(ens.runs.iter().map(|(_, _, b)| b.surface_z_m)),
         bed.length_m * 1e3,
         bed.width_m * 1e3,
         first.grains,
