@@ -776,3 +776,17 @@ fn swing_markdown(
          binned seed mean: `swing_flanks_seed_mean.csv`.\n",
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::mm_range;
+
+    #[test]
+    fn mm_range_prints_millimetres_and_collapses_equal_ends() {
+        assert_eq!(
+            mm_range([0.0377, 0.0382, 0.0380].into_iter()),
+            "37.7–38.2 mm"
+        );
+        assert_eq!(mm_range([0.05704, 0.05696].into_iter()), "57.0 mm");
+    }
+}
