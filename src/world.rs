@@ -752,9 +752,10 @@ impl World {
                         rolling::explicit_rolling_torque(capacity, p.angular_velocity[i])
                     }
                     // Applied contact by contact in the force loops, which report no capacity.
-                    rolling::RollingResistance::RelativeSpin | rolling::RollingResistance::Rvd => {
-                        Vector3::zeros()
-                    }
+                    rolling::RollingResistance::RelativeSpin
+                    | rolling::RollingResistance::Rvd
+                    | rolling::RollingResistance::RelativeSpinSpring
+                    | rolling::RollingResistance::RvdSpring => Vector3::zeros(),
                 };
                 p.torque[i] += tau;
                 s.rolling_torque[i] = tau;
@@ -863,23 +864,22 @@ impl World {
                 p.torque[j] += f.torque_on_j;
                 if form.is_per_contact() {
                     if f.rolling_capacity_i > 0.0 {
-                        // μ_r N from the capacity μ_r N |branch_i| the contact law reports.
-                        let friction_load = f.rolling_capacity_i / geom.branch_i.norm();
-                        let arm = ri * p.radius[j] / (ri + p.radius[j]);
-                        if form == rolling::RollingResistance::Rvd {
-                            let tau = rolling::rvd_rolling_torque(friction_load, arm, wi + wj, n);
-                            torque_i += tau;
-                            p.torque[j] += tau;
-                        } else {
-                            let tau = rolling::relative_spin_rolling_torque(
-                                friction_load,
-                                arm,
-                                wi - wj,
-                                n,
-                            );
-                            torque_i += tau;
-                            p.torque[j] -= tau;
-                        }
+                        let rolling = rolling::RollingContact {
+                            // μ_r N from the capacity μ_r N |branch_i| the contact law reports.
+                            friction_load: f.rolling_capacity_i / geom.branch_i.norm(),
+                            arm: ri * p.radius[j] / (ri + p.radius[j]),
+                            tangential_stiffness: f.tangential_stiffness,
+                            normal: n,
+                            dt,
+                        };
+                        let (tau_i, tau_j) = form.pair_torques(
+                            &rolling,
+                            wi,
+                            wj,
+                            &mut contact.history.rolling_torque,
+                        );
+                        torque_i += tau_i;
+                        p.torque[j] += tau_j;
                     }
                 } else {
                     rolling_i += f.rolling_capacity_i;
@@ -994,12 +994,15 @@ impl World {
                         wall_rolling_capacity.push(0.0);
                         if f.rolling_capacity_i > 0.0 {
                             let lever = branch_i.norm();
-                            let friction_load = f.rolling_capacity_i / lever;
-                            let tau = if form == rolling::RollingResistance::Rvd {
-                                rolling::rvd_rolling_torque(friction_load, ri, wi, n)
-                            } else {
-                                rolling::relative_spin_rolling_torque(friction_load, lever, wi, n)
+                            let rolling = rolling::RollingContact {
+                                friction_load: f.rolling_capacity_i / lever,
+                                arm: form.wall_arm(ri, lever),
+                                tangential_stiffness: f.tangential_stiffness,
+                                normal: n,
+                                dt,
                             };
+                            let tau =
+                                form.wall_torque(&rolling, wi, &mut contact.history.rolling_torque);
                             p.torque[i] += tau;
                             load.1 -= tau;
                         }

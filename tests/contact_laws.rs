@@ -466,7 +466,7 @@ proptest! {
             branch_j: n * (2.0 * r - overlap / 2.0),
         };
         let xi = Vector3::from(xi);
-        let mut h = ContactHistory { tangential_displacement: xi - n * xi.dot(&n), jkr_bonded: true };
+        let mut h = ContactHistory { tangential_displacement: xi - n * xi.dot(&n), jkr_bonded: true, ..Default::default() };
         let f = evaluate(&geom, &p, &mut h, 1.7e-6);
         prop_assert!(f.force_on_i.iter().chain(f.torque_on_i.iter()).chain(f.torque_on_j.iter()).all(|c| c.is_finite()));
         prop_assert!(f.rolling_capacity_i.is_finite() && f.rolling_capacity_i >= 0.0);
@@ -575,8 +575,8 @@ proptest! {
             branch_i: rot * geom.branch_i,
             branch_j: rot * geom.branch_j,
         };
-        let mut h1 = ContactHistory { tangential_displacement: xi, jkr_bonded: false };
-        let mut h2 = ContactHistory { tangential_displacement: rot * xi, jkr_bonded: false };
+        let mut h1 = ContactHistory { tangential_displacement: xi, jkr_bonded: false, ..Default::default() };
+        let mut h2 = ContactHistory { tangential_displacement: rot * xi, jkr_bonded: false, ..Default::default() };
         let f1 = evaluate(&geom, &p, &mut h1, 1.7e-6);
         let f2 = evaluate(&turned, &p, &mut h2, 1.7e-6);
         let close = |a: Vector3<f64>, b: Vector3<f64>| (a - b).norm() <= 1e-12 * a.norm().max(b.norm()) + 1e-300;

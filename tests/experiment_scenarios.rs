@@ -826,6 +826,11 @@ fn repose_files_choose_the_rolling_resistance_form() {
         ("\"explicit_torque\"", RollingResistance::ExplicitTorque),
         ("\"relative_spin\"", RollingResistance::RelativeSpin),
         ("\"rvd\"", RollingResistance::Rvd),
+        (
+            "\"relative_spin_spring\"",
+            RollingResistance::RelativeSpinSpring,
+        ),
+        ("\"rvd_spring\"", RollingResistance::RvdSpring),
     ] {
         let file = ReposeExperiment::from_toml_str(&with(value), "t").unwrap();
         assert_eq!(file.preset.rolling_resistance, model, "{value}");

@@ -25,7 +25,8 @@ use sandfish::contact::CohesionModel;
 use sandfish::contact::hertz::{damping_beta, damping_coefficient};
 use sandfish::contact::mindlin::mindlin_tangential_stiffness;
 use sandfish::contact::rolling::{
-    RollingResistance, explicit_rolling_torque, relative_spin_rolling_torque, rvd_rolling_torque,
+    RollingResistance, elastic_plastic_rolling_torque, explicit_rolling_torque,
+    relative_spin_rolling_torque, rvd_rolling_torque,
 };
 use sandfish::material::{InteractionPair, effective_shear_modulus};
 use sandfish::particles::SphereSpec;
@@ -562,4 +563,139 @@ fn per_contact_forms_do_not_resist_a_twist_on_a_wall_where_edem_s_standard_form_
     // 1.0000 × 10 steps of braking; 1 % allows for the overlap's small ringing.
     let drop = spin - twist_left[2];
     assert!((drop / (10.0 * braking) - 1.0).abs() < 0.01, "{drop:e}");
+}
+
+#[test]
+fn rolling_spring_winds_up_on_the_tangential_rate_and_slips_at_its_limit() {
+    // M ← rot(M) − k_r Δt s_t, |M| ≤ μ_r N R: k_r Δt = 0.5 N·m/(rad/s), limit 10 N·m, n = ẑ.
+    let n = Vector3::z();
+    let rate = Vector3::new(1.0, 2.0, 3.0);
+    let mut m = Vector3::zeros();
+    for step in 1..=4 {
+        m = elastic_plastic_rolling_torque(m, rate, n, 0.5, 10.0);
+        // Below the limit: the spring's torque is −k_r Δt × (steps) × the tangential rate; the
+        // twist part (3 ẑ) never enters. Sums of halves: exact.
+        assert_eq!(m, Vector3::new(-0.5, -1.0, 0.0) * step as f64);
+    }
+    // A pure twist leaves the spring as it is.
+    assert_eq!(elastic_plastic_rolling_torque(m, n * 7.0, n, 0.5, 10.0), m);
+    // Past the limit: scaled back onto |M| = μ_r N R along the trial torque, like the Coulomb
+    // cut of the tangential spring (trial (−10, −20, 0), |trial| = 10√5).
+    let slipped = elastic_plastic_rolling_torque(m, rate * 16.0, n, 0.5, 10.0);
+    assert!((slipped.norm() - 10.0).abs() <= 4.0 * f64::EPSILON * 10.0);
+    assert!((slipped - Vector3::new(-1.0, -2.0, 0.0) * (10.0 / 5f64.sqrt())).norm() <= 1e-14);
+    // A stored torque off the current tangent plane (the contact turned) is carried onto it
+    // with its length kept, so the spring neither twists nor relaxes by turning.
+    let tilted = Vector3::new(3.0, 0.0, 4.0);
+    let carried = elastic_plastic_rolling_torque(tilted, Vector3::zeros(), n, 0.5, 10.0);
+    assert!((carried - Vector3::new(5.0, 0.0, 0.0)).norm() <= 4.0 * f64::EPSILON * 5.0);
+    // No load, no torque.
+    assert_eq!(
+        elastic_plastic_rolling_torque(m, rate, n, 0.5, 0.0),
+        Vector3::zeros()
+    );
+}
+
+#[test]
+fn spring_forms_hold_a_sphere_on_an_incline_where_the_explicit_rvd_creeps() {
+    // The incline of `sphere_rests_below_and_rolls_above_tan_theta_mu_r`, at tan θ = 0.4 μ_r,
+    // held by the default constraint through the quasi-static ramp, then switched to a
+    // per-contact form. The spring forms wind up to the gravity torque T = ℓ m g sin θ at a
+    // rotation T/k_r (k_r = S_t R², the arm R at a wall) and hold; the explicit RVD, like EDEM's
+    // explicit Standard torque, chatters and creeps. (At 0.4 μ_r even the undamped overshoot to
+    // 2T stays below the limit μ_r N R, so the spring never slips; at 0.98 μ_r it slips while
+    // winding up and holds after rolling 12.8 × T/k_r: measured, not asserted.)
+    let c = resting();
+    let dt = dt();
+    let m_t = c.mass * c.inertia / (c.inertia + c.mass * c.lever * c.lever);
+    let period = 2.0 * std::f64::consts::PI * (m_t / c.s_t).sqrt();
+    let ramp = (60.0 * period / dt) as u64;
+    let tan = 0.4 * MU_R;
+    let theta = tan.atan();
+    let torque = c.lever * c.mass * G * theta.sin();
+    let wound = c.lever * torque / (c.s_t * R * R);
+    let long = (0.1 / dt) as u64;
+    let mut moved = Vec::new();
+    for model in [
+        RollingResistance::RvdSpring,
+        RollingResistance::RelativeSpinSpring,
+        RollingResistance::Rvd,
+    ] {
+        let mut world = sphere_on_incline(tan, ramp);
+        hold(&mut world, ramp);
+        world.set_rolling_resistance(model);
+        let (first, _, _, _) = hold(&mut world, long / 2);
+        let (second, _, _, max_spin) = hold(&mut world, long / 2);
+        println!(
+            "{model:?}: moved {first:.3e} m in the first 0.05 s, {second:.3e} m in the next, max \
+             |ω| {max_spin:.3e} rad/s (wound-up rolling ℓ T/k_r = {wound:.3e} m)"
+        );
+        moved.push((first, second));
+    }
+    for &(first, second) in &moved[..2] {
+        // The spring starts from zero at the switch, so the sphere rolls until the spring carries
+        // T: by ℓ T/k_r (measured 1.001e-9 m for both, the swing damped within the first half by
+        // the tangential damping it couples to), then stays: exactly still in the second half.
+        // 1 % checks k_r = S_t R² (a factor 2 in the stiffness or the arm fails it).
+        assert!((first / wound - 1.0).abs() < 0.01, "{first:e} vs {wound:e}");
+        assert!(second.abs() <= 1e-3 * wound, "{second:e}");
+    }
+    let (first, second) = moved[2];
+    // The explicit RVD keeps moving down the slope in both halves (measured 2.8e-8 and
+    // 2.6e-8 m, 26 × the spring's whole excursion).
+    assert!(
+        first > 10.0 * wound && second > 10.0 * wound,
+        "{first:e}, {second:e}"
+    );
+}
+
+#[test]
+fn rvd_spring_brakes_a_rigidly_turning_pair_as_the_rvd_once_wound_up_and_the_relative_spring_not() {
+    // The rigid pair of `rvd_variant_brakes_a_rigidly_turning_pair_with_the_arm_r_star`. The RVD
+    // spring winds up by k_r (2ω) Δt per step (k_r = S_t R*², R* = R/2) to its limit μ_r N R*,
+    // after which it is the RVD's constant torque; the relative spin is zero, so LIGGGHTS's
+    // epsd2 spring never winds up.
+    let (spin, delta) = (10.0, 1e-6);
+    let mat = glass();
+    let e_star = sandfish::material::effective_young_modulus(&mat, &mat);
+    let n = sandfish::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
+    let s_t = mindlin_tangential_stiffness(
+        effective_shear_modulus(&mat, &mat),
+        (0.5 * R * delta).sqrt(),
+    );
+    let limit = MU_R * n * 0.5 * R;
+    let wind_steps = (limit / (s_t * 0.25 * R * R * 2.0 * spin * dt())).ceil() as usize;
+    let mass = mat.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let braking = 10.0 * limit * dt() / (0.4 * mass * R * R);
+    let mut drops = Vec::new();
+    for model in [
+        RollingResistance::RvdSpring,
+        RollingResistance::Rvd,
+        RollingResistance::RelativeSpinSpring,
+    ] {
+        let mut world = rigidly_turning_pair(model, spin, delta);
+        for _ in 0..2 * wind_steps {
+            world.step().unwrap();
+        }
+        let before = world.particles().angular_velocity[0].y;
+        for _ in 0..10 {
+            world.step().unwrap();
+        }
+        drops.push(before - world.particles().angular_velocity[0].y);
+    }
+    println!(
+        "wound up after {wind_steps} steps; spin drop over the next 10 steps: RVD spring {:e}, \
+         RVD {:e}, relative spring {:e} (10 steps of braking alone {braking:e})",
+        drops[0], drops[1], drops[2]
+    );
+    // Over these steps the braking makes the contact slip and the tangential spring turns part
+    // of it back into spin (both drops ≈ 0.5 × the braking alone), the same for both RVD forms;
+    // they differ through the first steps only, while the spring winds up and brakes less, so
+    // less slip has built (measured: the spring's drop 3.2 % above the RVD's). 5 % holds that; a
+    // wrong limit (e.g. the arm R for R*) would double the drop.
+    assert!((drops[0] / drops[1] - 1.0).abs() < 0.05, "{drops:?}");
+    assert!(drops[0] > 0.1 * braking, "{drops:?}");
+    // The relative spin stays zero to the O((ω Δt)²) slip of the turning geometry (1e-3 as for
+    // the relative-spin form above).
+    assert!(drops[2].abs() <= 1e-3 * braking, "{:e}", drops[2]);
 }

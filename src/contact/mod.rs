@@ -194,6 +194,9 @@ pub struct ContactHistory {
     pub tangential_displacement: Vector3<f64>,
     /// Hysteretic JKR only: whether the pair has touched and not yet broken apart.
     pub jkr_bonded: bool,
+    /// Rolling-spring forms only: the elastic–plastic rolling torque on *i* (N·m), kept in the
+    /// current tangent plane ([`rolling::elastic_plastic_rolling_torque`]).
+    pub rolling_torque: Vector3<f64>,
 }
 
 /// What a contact does to its two bodies this step.
@@ -216,6 +219,9 @@ pub struct ContactForce {
     pub rolling_capacity_i: f64,
     /// Rolling capacity on *j* (N·m): μ_r N |branch_j|; zero for walls.
     pub rolling_capacity_j: f64,
+    /// Mindlin tangential stiffness S_t = 8G*a at this step's contact radius (N/m), for the
+    /// rolling spring k_r = S_t R² of the spring forms ([`rolling::RollingContact`]).
+    pub tangential_stiffness: f64,
 }
 
 impl ContactForce {
@@ -227,6 +233,7 @@ impl ContactForce {
         normal_force: 0.0,
         rolling_capacity_i: 0.0,
         rolling_capacity_j: 0.0,
+        tangential_stiffness: 0.0,
     };
 }
 
@@ -319,12 +326,14 @@ pub fn evaluate(
     let normal_force =
         state.elastic_force - params.normal_damping_factor * state.sqrt_contact_radius * v_n;
 
+    let tangential_stiffness =
+        mindlin::mindlin_tangential_stiffness(params.g_star, state.contact_radius);
     let tangential = mindlin::mindlin_tangential_update(
         history.tangential_displacement,
         n,
         v_t,
         dt,
-        mindlin::mindlin_tangential_stiffness(params.g_star, state.contact_radius),
+        tangential_stiffness,
         params.tangential_damping_factor * state.sqrt_contact_radius,
         params.static_friction,
         state.friction_load,
@@ -353,6 +362,7 @@ pub fn evaluate(
         normal_force,
         rolling_capacity_i,
         rolling_capacity_j,
+        tangential_stiffness,
     }
 }
 

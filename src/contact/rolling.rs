@@ -36,14 +36,113 @@ pub enum RollingResistance {
     /// rolling model (docs/contact-models.md §Rolling).
     #[serde(rename = "rvd")]
     Rvd,
+    /// [`elastic_plastic_rolling_torque`] on the pair's relative spin ω_i − ω_j: a rolling spring
+    /// k_r = S_t R*² carried by each contact and capped at μ_r N R*, opposite torques on the two
+    /// particles, as LIGGGHTS 3.8 `rolling_friction epsd2` (Ai et al. 2011, model C without its
+    /// dashpot); at a wall, the particle's own spin with the arm R_i. Holds a grain at rest
+    /// where [`RollingResistance::RelativeSpin`] chatters.
+    RelativeSpinSpring,
+    /// [`elastic_plastic_rolling_torque`] on the RVD's rate ω_i + ω_j: the same spring and cap
+    /// as `RelativeSpinSpring`, the same torque on both particles as [`RollingResistance::Rvd`].
+    /// Not a model EDEM documents: sandfish's way of holding the RVD at rest, to tell the RVD's
+    /// response from its explicit form's creep (docs/contact-models.md §Rolling).
+    RvdSpring,
 }
 
 impl RollingResistance {
     /// True for the forms evaluated contact by contact in the force loops (`RelativeSpin`,
     /// `Rvd`); false for those the World applies per particle from summed capacities.
     pub fn is_per_contact(self) -> bool {
-        matches!(self, Self::RelativeSpin | Self::Rvd)
+        !matches!(self, Self::Constraint | Self::ExplicitTorque)
     }
+
+    /// The torques (on *i*, on *j*) of a per-contact form on the two particles of a contact whose
+    /// spins are ω_i, ω_j; `stored` is the contact's rolling-spring torque on *i*, updated by the
+    /// spring forms and left alone by the others. Zero for the per-particle forms, which the
+    /// World applies from summed capacities.
+    pub fn pair_torques(
+        self,
+        contact: &RollingContact,
+        spin_i: Vector3<f64>,
+        spin_j: Vector3<f64>,
+        stored: &mut Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let c = contact;
+        let limit = c.friction_load * c.arm;
+        let spring_step = c.tangential_stiffness * c.arm * c.arm * c.dt;
+        match self {
+            Self::Constraint | Self::ExplicitTorque => (Vector3::zeros(), Vector3::zeros()),
+            Self::RelativeSpin => {
+                let tau =
+                    relative_spin_rolling_torque(c.friction_load, c.arm, spin_i - spin_j, c.normal);
+                (tau, -tau)
+            }
+            Self::Rvd => {
+                let tau = rvd_rolling_torque(c.friction_load, c.arm, spin_i + spin_j, c.normal);
+                (tau, tau)
+            }
+            Self::RelativeSpinSpring => {
+                *stored = elastic_plastic_rolling_torque(
+                    *stored,
+                    spin_i - spin_j,
+                    c.normal,
+                    spring_step,
+                    limit,
+                );
+                (*stored, -*stored)
+            }
+            Self::RvdSpring => {
+                *stored = elastic_plastic_rolling_torque(
+                    *stored,
+                    spin_i + spin_j,
+                    c.normal,
+                    spring_step,
+                    limit,
+                );
+                (*stored, *stored)
+            }
+        }
+    }
+
+    /// The torque of a per-contact form on a particle spinning at ω_i against a wall, which does
+    /// not spin: the pair torque on *i* with ω_j = 0. `contact.arm` must be
+    /// [`RollingResistance::wall_arm`].
+    pub fn wall_torque(
+        self,
+        contact: &RollingContact,
+        spin_i: Vector3<f64>,
+        stored: &mut Vector3<f64>,
+    ) -> Vector3<f64> {
+        self.pair_torques(contact, spin_i, Vector3::zeros(), stored)
+            .0
+    }
+
+    /// The arm of a per-contact form at a wall, from the particle's `radius` R_i and `lever`
+    /// R_i − δ/2 (centre to contact point): the lever for LIGGGHTS's `cdt` (`RelativeSpin`), R_i
+    /// for EDEM's RVD (R* → R_i) and for the springs (LIGGGHTS's `epsd2`).
+    pub fn wall_arm(self, radius: f64, lever: f64) -> f64 {
+        if self == Self::RelativeSpin {
+            lever
+        } else {
+            radius
+        }
+    }
+}
+
+/// What a per-contact rolling form needs of one contact this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RollingContact {
+    /// μ_r N (N): the rolling friction times the load the friction acts with.
+    pub friction_load: f64,
+    /// The arm R (m): R* between particles, [`RollingResistance::wall_arm`] at a wall.
+    pub arm: f64,
+    /// Mindlin tangential stiffness S_t = 8G*a (N/m) at this step's contact radius; the rolling
+    /// spring is k_r = S_t R².
+    pub tangential_stiffness: f64,
+    /// Unit contact normal **n**.
+    pub normal: Vector3<f64>,
+    /// Time step Δt (s).
+    pub dt: f64,
 }
 
 /// Rolling capacity of one contact on one body (N·m): μ_r N R, the magnitude of EDEM's constant
@@ -158,5 +257,36 @@ pub fn rvd_rolling_torque(
         -tangential * (friction_load * arm / norm)
     } else {
         Vector3::zeros()
+    }
+}
+
+/// One step of an elastic–plastic rolling spring (Ai et al. 2011, *Powder Technol.* 206, 269,
+/// model C without its dashpot; the formula of LIGGGHTS-PUBLIC 3.8 `rolling_model_epsd2.h`, not
+/// its code): the torque M on *i* that the contact carries from step to step,
+///
+/// M ← rot(M) − k_r Δt (**s** − (**s**·**n**)**n**),  then |M| ≤ μ_r N R (scaled back onto the limit),
+///
+/// with `rate` **s** the spin the spring resists, `spring_step` k_r Δt = S_t R² Δt and `limit`
+/// μ_r N R. rot() transports M onto the current tangent plane keeping its length
+/// ([`mindlin::rotate_onto_tangent_plane`](super::mindlin::rotate_onto_tangent_plane)), so the
+/// spring never twists; LIGGGHTS keeps the stored torque unprojected. Below the limit the spring
+/// holds a grain at a rotation M/k_r; at the limit it is the constant directional torque.
+#[inline]
+pub fn elastic_plastic_rolling_torque(
+    stored: Vector3<f64>,
+    rate: Vector3<f64>,
+    normal: Vector3<f64>,
+    spring_step: f64,
+    limit: f64,
+) -> Vector3<f64> {
+    let tangential_rate = rate - normal * rate.dot(&normal);
+    let trial =
+        super::mindlin::rotate_onto_tangent_plane(stored, normal) - tangential_rate * spring_step;
+    let limit = limit.max(0.0);
+    let trial_sq = trial.norm_squared();
+    if trial_sq <= limit * limit {
+        trial
+    } else {
+        trial * (limit / trial_sq.sqrt())
     }
 }

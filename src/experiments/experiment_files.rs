@@ -229,7 +229,8 @@ struct ReposeFactorsSection {
 struct GrainsSection {
     coarse_grain_k: f64,
     fill_packing_fraction: f64,
-    /// `constraint` (default), `explicit_torque`, `relative_spin` or `rvd`.
+    /// `constraint` (default), `explicit_torque`, `relative_spin`, `rvd`, `relative_spin_spring`
+    /// or `rvd_spring`.
     #[serde(default)]
     rolling_resistance: RollingResistance,
     /// `jkr_edem` (default) or `jkr_hysteretic`.
