@@ -18,10 +18,13 @@ VARIANTS = [
     "sandfish_explicit",
     "sandfish_relative_spin",
     "sandfish_rvd",
+    "sandfish_relative_spin_spring",
+    "sandfish_rvd_spring",
     "liggghts_as_given",
     "liggghts_arm_x2",
     "liggghts_no_resettle",
     "liggghts_relative_spin_fill",
+    "liggghts_epsd2",
 ]
 
 
