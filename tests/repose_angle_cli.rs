@@ -201,6 +201,21 @@ fn repose_out_writes_the_fill_and_the_pile_that_repose_angle_measures_alike() {
     for file in ["pile.vtk", "profile.csv", "profile.svg"] {
         assert!(dir.join(file).exists(), "{file}");
     }
+    // The VTK snapshot holds each sphere's radius, velocity and angular velocity, one row per
+    // sphere of pile.csv.
+    let vtk = std::fs::read_to_string(dir.join("pile.vtk")).unwrap();
+    for array in [
+        "SCALARS radius_m double 1",
+        "VECTORS velocity_m_s double",
+        "VECTORS angular_velocity_rad_s double",
+    ] {
+        assert!(vtk.contains(array), "{array}");
+    }
+    let after_spin = vtk
+        .split("VECTORS angular_velocity_rad_s double\n")
+        .nth(1)
+        .unwrap();
+    assert_eq!(after_spin.lines().count(), pile.len());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

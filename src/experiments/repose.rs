@@ -348,6 +348,8 @@ pub struct ReposeOutcome {
     pub pile: Vec<PileParticle>,
     /// Final particle velocities (m/s), in pile order.
     pub velocities_m_s: Vec<Vector3<f64>>,
+    /// Angular velocity of each sphere at the end (rad/s), in `pile` order.
+    pub angular_velocities_rad_s: Vec<Vector3<f64>>,
     /// Number of spheres.
     pub particles: usize,
     /// Time step used (s).
@@ -581,6 +583,10 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     let p = world.particles();
     let pile = pile_in_id_order(&world);
     let velocities_m_s = id_order(&world).iter().map(|&s| p.velocity[s]).collect();
+    let angular_velocities_rad_s = id_order(&world)
+        .iter()
+        .map(|&s| p.angular_velocity[s])
+        .collect();
     let measurement = measure_repose_angle(
         &pile,
         &ReposeOptions {
@@ -596,6 +602,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         settled_fill,
         pile,
         velocities_m_s,
+        angular_velocities_rad_s,
         time_step_s: dt,
         settle_s,
         lift_s,
@@ -610,7 +617,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
 }
 
 impl ReposeOutcome {
-    /// Legacy VTK snapshot of the final pile (radius and velocity per sphere).
+    /// Legacy VTK snapshot of the final pile (radius, velocity and angular velocity per sphere).
     pub fn pile_vtk(&self, title: &str) -> Result<String> {
         let positions: Vec<Vector3<f64>> = self.pile.iter().map(|p| p.position_m).collect();
         let radii: Vec<f64> = self.pile.iter().map(|p| p.radius_m).collect();
@@ -618,10 +625,13 @@ impl ReposeOutcome {
             title,
             &positions,
             &radii,
-            &[crate::record::vtk::DataArray::Vectors(
-                "velocity_m_s",
-                &self.velocities_m_s,
-            )],
+            &[
+                crate::record::vtk::DataArray::Vectors("velocity_m_s", &self.velocities_m_s),
+                crate::record::vtk::DataArray::Vectors(
+                    "angular_velocity_rad_s",
+                    &self.angular_velocities_rad_s,
+                ),
+            ],
         )
     }
 
