@@ -19,7 +19,6 @@ VARIANTS = [
     "sandfish_relative_spin",
     "sandfish_rvd",
     "sandfish_relative_spin_spring",
-    "sandfish_rvd_spring",
     "liggghts_as_given",
     "liggghts_arm_x2",
     "liggghts_no_resettle",
