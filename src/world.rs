@@ -289,7 +289,8 @@ impl WorldBuilder {
                 "finite and > 0",
             ));
         }
-        tables.check_time_step(dt, v, &particles, &self.walls)?;
+        let spring = self.rolling_resistance.is_spring();
+        tables.check_time_step(dt, v, spring, &particles, &self.walls)?;
 
         let cutoff = particle_range + skin_m;
         let (lo, hi) = match self.domain {
@@ -397,11 +398,13 @@ impl MaterialTables {
 
     /// Refuses a step above the stability bound of the stiffest contact that can occur: for
     /// every material pair in use, between the smallest spheres of each material and between
-    /// those and every wall (the bound scales with the radius, so the smallest is stiffest).
+    /// those and every wall (the bound scales with the radius, so the smallest is stiffest);
+    /// `rolling_spring`: a spring rolling form is in use ([`timestep::stable_time_step_for`]).
     fn check_time_step(
         &self,
         dt: f64,
         max_impact_velocity: f64,
+        rolling_spring: bool,
         particles: &Particles,
         walls: &[Wall],
     ) -> Result<()> {
@@ -431,7 +434,7 @@ impl MaterialTables {
                     rb,
                     mb,
                 );
-                timestep::check_time_step(dt, &params, max_impact_velocity)?;
+                timestep::check_time_step_for(dt, &params, max_impact_velocity, rolling_spring)?;
             }
             for w in walls {
                 let params = ContactParams::particle_wall(
@@ -441,7 +444,7 @@ impl MaterialTables {
                     ra,
                     ma,
                 );
-                timestep::check_time_step(dt, &params, max_impact_velocity)?;
+                timestep::check_time_step_for(dt, &params, max_impact_velocity, rolling_spring)?;
             }
         }
         Ok(())
@@ -1166,6 +1169,10 @@ impl World {
     }
 
     /// Switches how rolling resistance is applied from the next step on.
+    ///
+    /// The step is not re-checked: [`WorldBuilder::build`] checks it for the form it builds with,
+    /// and a spring form needs a step 1/1.259 of the others' bound
+    /// ([`crate::timestep::rolling_spring_frequency_factor`]).
     pub fn set_rolling_resistance(&mut self, model: rolling::RollingResistance) {
         self.rolling_resistance = model;
     }

@@ -21,16 +21,19 @@ mod plane;
 
 use nalgebra::Vector3;
 use plane::{G, glass, sphere_on_plane, state, static_overlap, tilt};
-use sandfish::contact::CohesionModel;
 use sandfish::contact::hertz::{damping_beta, damping_coefficient};
 use sandfish::contact::mindlin::mindlin_tangential_stiffness;
 use sandfish::contact::rolling::{
     RollingResistance, elastic_plastic_rolling_torque, explicit_rolling_torque,
     relative_spin_rolling_torque, rvd_rolling_torque,
 };
+use sandfish::contact::{CohesionModel, ContactParams};
 use sandfish::material::{InteractionPair, effective_shear_modulus};
 use sandfish::particles::SphereSpec;
-use sandfish::timestep::rayleigh_time_step;
+use sandfish::timestep::{
+    rayleigh_time_step, rolling_spring_frequency_factor, stable_time_step, stable_time_step_for,
+};
+use sandfish::walls::{Wall, WallShape};
 use sandfish::world::World;
 use sandfish::world::WorldBuilder;
 
@@ -698,4 +701,62 @@ fn rvd_spring_brakes_a_rigidly_turning_pair_as_the_rvd_once_wound_up_and_the_rel
     // The relative spin stays zero to the O((ω Δt)²) slip of the turning geometry (1e-3 as for
     // the relative-spin form above).
     assert!(drops[2].abs() <= 1e-3 * braking, "{:e}", drops[2]);
+}
+
+#[test]
+fn a_rolling_spring_shortens_the_stable_step_by_its_wall_mode() {
+    // Sphere on a wall, u = R θ: det(S_t [[1, −1], [−1, 2]] − ω² diag(m, 0.4 m)) = 0 has the
+    // roots λ = ω² m/S_t of 0.4 λ² − 2.4 λ + 1 = 0; the larger, against 3.5 without the spring.
+    let lambda = (2.4 + (2.4f64 * 2.4 - 1.6).sqrt()) / 0.8;
+    assert!(
+        (rolling_spring_frequency_factor() - (lambda / 3.5).sqrt()).abs() <= 4.0 * f64::EPSILON
+    );
+    // The World refuses, for a spring form only, a step between the two bounds.
+    let mat = glass();
+    let mass = mat.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let pair = rolling_pair();
+    // The World checks the sphere against itself and against the wall; the pair is stiffer.
+    let contacts = [
+        ContactParams::between_particles(&mat, &mat, &pair, R, mass, R, mass),
+        ContactParams::particle_wall(&mat, &mat, &pair, R, mass),
+    ];
+    let bound = |spring: bool| {
+        contacts
+            .iter()
+            .map(|p| stable_time_step_for(p, 1.0, spring))
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert_eq!(bound(false), stable_time_step(&contacts[0], 1.0));
+    let between = 0.9 * bound(false);
+    assert!(between > bound(true));
+    for model in [
+        RollingResistance::Constraint,
+        RollingResistance::Rvd,
+        RollingResistance::RvdSpring,
+        RollingResistance::RelativeSpinSpring,
+    ] {
+        let mut b = WorldBuilder::new();
+        let m = b.add_material(mat);
+        b.set_interaction(m, m, pair);
+        b.add_sphere(SphereSpec::at_rest(Vector3::new(0.0, 0.0, R), R, m));
+        b.add_wall(Wall::new(
+            WallShape::plane(Vector3::zeros(), Vector3::z()).unwrap(),
+            m,
+        ));
+        b.time_step(between)
+            .rolling_resistance(model)
+            .max_impact_velocity(1.0)
+            .domain(Vector3::repeat(-4.0 * R), Vector3::repeat(4.0 * R));
+        match (model.is_spring(), b.build()) {
+            (false, Ok(_)) => {}
+            (true, Err(e)) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.contains("time_step") && msg.contains("rolling spring"),
+                    "{msg}"
+                );
+            }
+            (spring, other) => panic!("{model:?} (spring {spring}): {:?}", other.err()),
+        }
+    }
 }

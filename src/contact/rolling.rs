@@ -51,9 +51,16 @@ pub enum RollingResistance {
 
 impl RollingResistance {
     /// True for the forms evaluated contact by contact in the force loops (`RelativeSpin`,
-    /// `Rvd`); false for those the World applies per particle from summed capacities.
+    /// `Rvd` and the two springs); false for those the World applies per particle from summed
+    /// capacities.
     pub fn is_per_contact(self) -> bool {
         !matches!(self, Self::Constraint | Self::ExplicitTorque)
+    }
+
+    /// True for the elastic–plastic rolling springs, whose stiffness k_r = S_t R² shortens the
+    /// stable step ([`crate::timestep::rolling_spring_frequency_factor`]).
+    pub fn is_spring(self) -> bool {
+        matches!(self, Self::RelativeSpinSpring | Self::RvdSpring)
     }
 
     /// The torques (on *i*, on *j*) of a per-contact form on the two particles of a contact whose
