@@ -723,7 +723,7 @@ impl World {
     /// particle with rolling capacity C gets τ = −min(C, I|ω*|/h) ω̂*, ω* = ω + h T/I. The
     /// reaction of each wall contact's share C_k/C of τ is added to that wall's torque, and the
     /// walls' loads are published. `ExplicitTorque` applies −C ω̂ instead. The per-contact forms
-    /// (`RelativeSpin`, `Rvd`) were applied in `particle_contact_forces` and
+    /// (`RelativeSpin`, `Rvd` and the springs) were applied in `particle_contact_forces` and
     /// `wall_contact_forces`, which leave C at zero.
     fn apply_rolling_resistance(&mut self, spin_horizon: f64) {
         let p = &mut self.particles;

@@ -528,7 +528,7 @@ fn rvd_variant_leaves_meshed_gears_alone_where_the_relative_spin_form_brakes_the
 #[test]
 fn per_contact_forms_do_not_resist_a_twist_on_a_wall_where_edem_s_standard_form_does() {
     // A sphere resting on the plane z = 0, spinning about the plane's normal: LIGGGHTS's wall
-    // torque and EDEM's RVD act on the tangential part of the spin only, EDEM's Standard form
+    // torque, EDEM's RVD and the two springs act on the tangential part of the spin only, EDEM's Standard form
     // (explicit) on the whole spin, braking it by μ_r N ℓ dt/I per step.
     let c = resting();
     let spin = 10.0;
@@ -537,6 +537,8 @@ fn per_contact_forms_do_not_resist_a_twist_on_a_wall_where_edem_s_standard_form_
     for model in [
         RollingResistance::Rvd,
         RollingResistance::RelativeSpin,
+        RollingResistance::RvdSpring,
+        RollingResistance::RelativeSpinSpring,
         RollingResistance::ExplicitTorque,
     ] {
         let mut world = sphere_on_plane(
@@ -558,13 +560,13 @@ fn per_contact_forms_do_not_resist_a_twist_on_a_wall_where_edem_s_standard_form_
         10.0 * braking
     );
     // Nothing else resists a twist (the tangential spring sees no slip at the contact point):
-    // measured exactly 10 rad/s after the steps for both per-contact forms.
-    for w in &twist_left[..2] {
+    // measured exactly 10 rad/s after the steps for all four per-contact forms.
+    for w in &twist_left[..4] {
         assert!((w - spin).abs() <= 1e-9 * braking, "{w}");
     }
     // The sphere starts at its static overlap, so N = mg through the 10 steps: measured drop
     // 1.0000 × 10 steps of braking; 1 % allows for the overlap's small ringing.
-    let drop = spin - twist_left[2];
+    let drop = spin - twist_left[4];
     assert!((drop / (10.0 * braking) - 1.0).abs() < 0.01, "{drop:e}");
 }
 
@@ -695,11 +697,12 @@ fn rvd_spring_brakes_a_rigidly_turning_pair_as_the_rvd_once_wound_up_and_the_rel
     // of it back into spin (both drops ≈ 0.5 × the braking alone), the same for both RVD forms;
     // they differ through the first steps only, while the spring winds up and brakes less, so
     // less slip has built (measured: the spring's drop 3.2 % above the RVD's). 5 % holds that; a
-    // wrong limit (e.g. the arm R for R*) would double the drop.
+    // wrong limit in the spring's path (e.g. the arm R for R*) would double the drop. The RVD's
+    // own arm is checked absolutely by `rvd_variant_brakes_a_rigidly_turning_pair_with_the_arm_r_star`.
     assert!((drops[0] / drops[1] - 1.0).abs() < 0.05, "{drops:?}");
     assert!(drops[0] > 0.1 * braking, "{drops:?}");
-    // The relative spin stays zero to the O((ω Δt)²) slip of the turning geometry (1e-3 as for
-    // the relative-spin form above).
+    // The relative spin stays zero to the O((ω Δt)²) slip of the turning geometry (measured
+    // 2.5e-4 of the braking; 1e-3 as for the relative-spin form above).
     assert!(drops[2].abs() <= 1e-3 * braking, "{:e}", drops[2]);
 }
 
