@@ -69,6 +69,15 @@ fn dt() -> f64 {
     0.1 * rayleigh_time_step(R, &glass())
 }
 
+/// Steps of the quasi-static tilt: 60 periods of the resting sphere's tangential spring (mass
+/// m I/(I + mℓ²) of rolling without slip), as in tests/coulomb_sliding.rs.
+fn ramp_steps() -> u64 {
+    let c = resting();
+    let m_t = c.mass * c.inertia / (c.inertia + c.mass * c.lever * c.lever);
+    let period = 2.0 * std::f64::consts::PI * (m_t / c.s_t).sqrt();
+    (60.0 * period / dt()) as u64
+}
+
 #[test]
 fn rolling_sphere_decelerates_at_cdt_rate_and_stops_without_chatter() {
     let c = resting();
@@ -297,9 +306,7 @@ fn explicit_torque_variant_creeps_where_the_constraint_holds() {
     // (docs/contact-models.md §Rolling), kept as an option to compare with EDEM.
     let c = resting();
     let dt = dt();
-    let m_t = c.mass * c.inertia / (c.inertia + c.mass * c.lever * c.lever);
-    let period = 2.0 * std::f64::consts::PI * (m_t / c.s_t).sqrt();
-    let ramp = (60.0 * period / dt) as u64;
+    let ramp = ramp_steps();
     let tan = 0.98 * MU_R;
     let mut world = sphere_on_incline(tan, ramp);
     hold(&mut world, ramp);
@@ -612,9 +619,7 @@ fn spring_forms_hold_a_sphere_on_an_incline_where_the_explicit_rvd_creeps() {
     // winding up and holds after rolling 12.8 × T/k_r: measured, not asserted.)
     let c = resting();
     let dt = dt();
-    let m_t = c.mass * c.inertia / (c.inertia + c.mass * c.lever * c.lever);
-    let period = 2.0 * std::f64::consts::PI * (m_t / c.s_t).sqrt();
-    let ramp = (60.0 * period / dt) as u64;
+    let ramp = ramp_steps();
     let tan = 0.4 * MU_R;
     let theta = tan.atan();
     let torque = c.lever * c.mass * G * theta.sin();
