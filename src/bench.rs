@@ -16,6 +16,7 @@ use std::time::Instant;
 use nalgebra::Vector3;
 
 use crate::contact::CohesionModel;
+use crate::contact::rolling::RollingResistance;
 use crate::error::{Result, SandfishError};
 use crate::material::{InteractionPair, Material};
 use crate::particles::SphereSpec;
@@ -73,6 +74,8 @@ pub struct BenchConfig {
     /// Directory to write each case's bed, as timed (after relaxing), as a LAMMPS data file
     /// `bed_<N>_jkr_<on|off>.data` (atom_style sphere, SI units).
     pub export_lammps: Option<PathBuf>,
+    /// Rolling-resistance form of the timed beds (the base bed settles with the default).
+    pub rolling_resistance: RollingResistance,
 }
 
 impl Default for BenchConfig {
@@ -89,6 +92,7 @@ impl Default for BenchConfig {
             exact_steps: false,
             base_bed_file: None,
             export_lammps: None,
+            rolling_resistance: RollingResistance::Constraint,
         }
     }
 }
@@ -251,6 +255,7 @@ fn box_world(
     let dt = 0.1 * rayleigh_time_step(r_min, &table9_soil());
     let margin = 0.01;
     b.time_step(dt)
+        .rolling_resistance(config.rolling_resistance)
         .gravity(Vector3::new(0.0, 0.0, -9.81))
         .max_impact_velocity(2.0)
         .domain(

@@ -32,6 +32,10 @@ pub struct BenchArgs {
     /// Directory for LAMMPS data files of each bed as timed (bed_<N>_jkr_<on|off>.data).
     #[arg(long)]
     pub export_lammps: Option<std::path::PathBuf>,
+    /// Rolling-resistance form of the timed beds, as in experiment files: constraint,
+    /// explicit_torque, relative_spin, rvd, relative_spin_spring or rvd_spring.
+    #[arg(long, default_value = "constraint")]
+    pub rolling: String,
 }
 
 /// Run the benchmark and print one markdown row per case.
@@ -49,6 +53,20 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
             ));
         }
     };
+    let rolling = {
+        use serde::Deserialize;
+        use serde::de::IntoDeserializer;
+        let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+            args.rolling.as_str().into_deserializer();
+        sandfish::contact::rolling::RollingResistance::deserialize(name).map_err(|_| {
+            sandfish::SandfishError::invalid(
+                "--rolling",
+                &args.rolling,
+                "constraint, explicit_torque, relative_spin, rvd, relative_spin_spring or \
+                 rvd_spring",
+            )
+        })?
+    };
     let config = BenchConfig {
         particle_counts: args.particles,
         jkr,
@@ -59,8 +77,10 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
         exact_steps: args.exact_steps,
         base_bed_file: args.base_bed,
         export_lammps: args.export_lammps,
+        rolling_resistance: rolling,
         ..BenchConfig::default()
     };
+    println!("rolling resistance: {}", args.rolling);
     println!(
         "| N | JKR | µs/particle-step (CPU) | target | wall-clock µs | contacts/particle | \
          wall contacts/particle | candidates/particle | steps/rebuild | dt (s) | settle steps |"
