@@ -233,6 +233,13 @@ impl Particles {
             .sum()
     }
 
+    /// Translational kinetic energy ½ Σ m|v|² (J), without the spins.
+    pub fn translational_kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|s| 0.5 * self.mass[s] * self.velocity[s].norm_squared())
+            .sum()
+    }
+
     /// Total linear momentum (kg·m/s).
     pub fn linear_momentum(&self) -> Vector3<f64> {
         (0..self.len()).fold(Vector3::zeros(), |p, s| p + self.mass[s] * self.velocity[s])

@@ -15,7 +15,9 @@ use sandfish::experiments::experiment_files::{
     TOOLS_QUICK_TOML, experiment_kind,
 };
 use sandfish::experiments::presets::ToolPreset;
-use sandfish::experiments::repose::{ReposeFactors, ReposeJkr, ReposePreset, TimeStepRule};
+use sandfish::experiments::repose::{
+    ReposeFactors, ReposeJkr, ReposePreset, RestMeasure, TimeStepRule,
+};
 use sandfish::experiments::soil_bin::SoilBinSpec;
 use std::path::Path;
 
@@ -109,6 +111,7 @@ fn repose_expected(name: &str, k: f64, time_step: TimeStepRule, sectors: usize) 
         settle_rms_speed_m_s: 0.01,
         settle_max_s: 0.6,
         rest_rms_speed_m_s: 0.005,
+        rest_measure: RestMeasure::KineticEnergy,
         rest_max_s: 0.5,
         check_interval_s: 0.005,
         sectors,
@@ -841,6 +844,35 @@ fn repose_files_choose_the_twisting_resistance() {
     assert_error(
         repose_err(&with("\"mindlin\"")),
         &["twisting_resistance", "mindlin"],
+    );
+}
+
+#[test]
+fn repose_files_choose_the_rest_measure() {
+    let with = |value: &str| {
+        set(
+            REPOSE_QUICK_TOML,
+            "criteria",
+            "rest_rms_speed_m_s",
+            &format!("0.005\nrest_measure = {value}"),
+        )
+    };
+    let translational = ReposeExperiment::from_toml_str(&with("\"translational\""), "t").unwrap();
+    assert_eq!(
+        translational.preset.rest_measure,
+        RestMeasure::Translational
+    );
+    assert!(
+        translational
+            .summary()
+            .contains("rest (Translational) < 0.005 m/s")
+    );
+    // Absent: translational and rotational energy, as every run before session 13.
+    let quick = ReposeExperiment::from_toml_str(REPOSE_QUICK_TOML, "t").unwrap();
+    assert_eq!(quick.preset.rest_measure, RestMeasure::KineticEnergy);
+    assert_error(
+        repose_err(&with("\"potential\"")),
+        &["rest_measure", "potential"],
     );
 }
 

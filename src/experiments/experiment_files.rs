@@ -17,7 +17,7 @@ use std::path::Path;
 
 use super::presets::ToolPreset;
 use super::repose::{
-    MIN_SETTLE_S, ReposeFactors, ReposeJkr, ReposePreset, ReposeRun, TimeStepRule,
+    MIN_SETTLE_S, ReposeFactors, ReposeJkr, ReposePreset, ReposeRun, RestMeasure, TimeStepRule,
 };
 use super::soil_bin::SoilBinSpec;
 use crate::{Result, SandfishError};
@@ -271,6 +271,9 @@ struct CriteriaSection {
     settle_rms_speed_m_s: f64,
     settle_max_s: f64,
     rest_rms_speed_m_s: f64,
+    /// `kinetic_energy` (default) or `translational`.
+    #[serde(default)]
+    rest_measure: RestMeasure,
     rest_max_s: f64,
     check_interval_s: f64,
 }
@@ -460,6 +463,7 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
             settle_rms_speed_m_s: c.settle_rms_speed_m_s,
             settle_max_s: c.settle_max_s,
             rest_rms_speed_m_s: c.rest_rms_speed_m_s,
+            rest_measure: c.rest_measure,
             rest_max_s: c.rest_max_s,
             check_interval_s: c.check_interval_s,
             sectors,
@@ -506,7 +510,7 @@ impl ReposeExperiment {
              grains: k = {} (diameters {}/{}/{} mm), fill solid fraction {}, rolling resistance {:?}, twisting {:?}, {:?}\n\
              apparatus: cylinder radius {} m ({} faces), fill {} m + {} m headroom, lift {} m/s\n\
              time step: {step}\n\
-             criteria: settle < {} m/s (≤ {} s), rest < {} m/s (≤ {} s), every {} s; {} sectors\n\
+             criteria: settle < {} m/s (≤ {} s), rest ({:?}) < {} m/s (≤ {} s), every {} s; {} sectors\n\
              factors A–K (paper units): {:?}; seed {}\n",
             p.name,
             self.description,
@@ -525,6 +529,7 @@ impl ReposeExperiment {
             p.lift_speed_m_s,
             p.settle_rms_speed_m_s,
             p.settle_max_s,
+            p.rest_measure,
             p.rest_rms_speed_m_s,
             p.rest_max_s,
             p.check_interval_s,

@@ -233,6 +233,31 @@ pub enum ReposeJkr {
     JkrHysteretic,
 }
 
+/// Which rms speed the rest criterion after the lift compares with
+/// [`ReposePreset::rest_rms_speed_m_s`] (docs/repose.md, "Phases and criteria").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RestMeasure {
+    /// √(2E_k/M) with translational and rotational energy, [`rms_speed`] (default; every run
+    /// recorded before session 13).
+    #[default]
+    KineticEnergy,
+    /// √(Σ m|v|²/M), translation only, [`rms_translational_speed`]: the pile's shape changes
+    /// only where grains move, so a grain spinning in place (a single grain twisting on the
+    /// plate) does not hold the criterion up.
+    Translational,
+}
+
+impl RestMeasure {
+    /// The measure's rms speed of the World (m/s).
+    pub fn rms_speed(self, world: &World) -> f64 {
+        match self {
+            Self::KineticEnergy => rms_speed(world),
+            Self::Translational => rms_translational_speed(world),
+        }
+    }
+}
+
 /// How the time step is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TimeStepRule {
@@ -274,8 +299,11 @@ pub struct ReposePreset {
     pub settle_rms_speed_m_s: f64,
     /// Longest settling time (s); a run that has not settled by then is refused.
     pub settle_max_s: f64,
-    /// Rest criterion after the lift: rms particle speed below this (m/s).
+    /// Rest criterion after the lift: the rms speed of [`ReposePreset::rest_measure`] below
+    /// this (m/s).
     pub rest_rms_speed_m_s: f64,
+    /// Which rms speed the rest criterion uses (translation and rotation by default).
+    pub rest_measure: RestMeasure,
     /// Longest time after the lift (s); a pile not at rest by then is measured and flagged.
     pub rest_max_s: f64,
     /// Interval between criterion checks (s).
@@ -363,8 +391,10 @@ pub struct ReposeOutcome {
     pub rest_s: f64,
     /// Whether the rest criterion was met (false: measured at `rest_max_s`).
     pub at_rest: bool,
-    /// rms particle speed when measured (m/s).
+    /// rms particle speed √(2E_k/M) when measured (m/s).
     pub final_rms_speed_m_s: f64,
+    /// rms translational speed √(Σ m|v|²/M) when measured (m/s).
+    pub final_rms_translational_speed_m_s: f64,
     /// Total steps.
     pub steps: u64,
     /// Wall-clock seconds of the simulation.
@@ -383,6 +413,16 @@ pub fn rms_speed(world: &World) -> f64 {
         return 0.0;
     }
     (2.0 * p.kinetic_energy() / mass).sqrt()
+}
+
+/// rms translational speed √(Σ m|v|²/M) (m/s): [`rms_speed`] without the spins.
+pub fn rms_translational_speed(world: &World) -> f64 {
+    let p = world.particles();
+    let mass: f64 = p.mass.iter().sum();
+    if mass <= 0.0 {
+        return 0.0;
+    }
+    (2.0 * p.translational_kinetic_energy() / mass).sqrt()
 }
 
 /// The smallest stability bound over soil–soil and soil–steel contacts of the smallest sphere.
@@ -574,7 +614,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     let rest_start = world.step_count();
     let at_rest = loop {
         world.run(check_steps)?;
-        if rms_speed(&world) < preset.rest_rms_speed_m_s {
+        if preset.rest_measure.rms_speed(&world) < preset.rest_rms_speed_m_s {
             break true;
         }
         if world.step_count() - rest_start >= rest_steps_max {
@@ -613,6 +653,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         rest_s,
         at_rest,
         final_rms_speed_m_s: rms_speed(&world),
+        final_rms_translational_speed_m_s: rms_translational_speed(&world),
         steps,
         wall_s,
         us_per_particle_step: wall_s * 1e6 / (steps as f64 * p.len().max(1) as f64),
@@ -666,13 +707,58 @@ impl ReposeOutcome {
                 String::new()
             } else {
                 format!(
-                    " (NOT at rest: rms speed {:.4} m/s)",
-                    self.final_rms_speed_m_s
+                    " (NOT at rest: rms speed {:.4} m/s, translational {:.4} m/s)",
+                    self.final_rms_speed_m_s, self.final_rms_translational_speed_m_s
                 )
             },
             self.steps,
             self.wall_s,
             self.us_per_particle_step
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::SphereSpec;
+
+    /// Two free spheres of equal mass m, far apart: one at rest, one moving at v and spinning at
+    /// ω about z. √(2E_k/M) = √((m v² + I ω²)/(2m)) and √(Σ m|v|²/M) = v/√2, I = ⅖ m R².
+    #[test]
+    fn the_translational_measure_leaves_out_the_spin() {
+        let (r, v, omega) = (0.001, 0.004, 30.0);
+        let soil = Material::new(20.0e6, 0.4, 2100.0).unwrap();
+        let mut b = WorldBuilder::new();
+        let s = b.add_material(soil);
+        b.set_interaction(
+            s,
+            s,
+            InteractionPair::new(0.5, 0.5, 0.0, 0.0, CohesionModel::None).unwrap(),
+        );
+        b.add_sphere(SphereSpec::at_rest(Vector3::zeros(), r, s));
+        b.add_sphere(
+            SphereSpec::at_rest(Vector3::new(0.01, 0.0, 0.0), r, s)
+                .with_velocity(Vector3::new(v, 0.0, 0.0))
+                .with_angular_velocity(Vector3::new(0.0, 0.0, omega)),
+        );
+        b.time_step(1.0e-6);
+        let world = b.build().unwrap();
+        let spin_speed_sq = 0.4 * r * r * omega * omega;
+        let both = ((v * v + spin_speed_sq) / 2.0).sqrt();
+        // Sums of four products: a few ulps.
+        approx::assert_relative_eq!(rms_speed(&world), both, max_relative = 1e-14);
+        approx::assert_relative_eq!(
+            RestMeasure::Translational.rms_speed(&world),
+            v / 2f64.sqrt(),
+            max_relative = 1e-14
+        );
+        assert_eq!(
+            RestMeasure::KineticEnergy.rms_speed(&world),
+            rms_speed(&world)
+        );
+        // The spin alone (ω R √0.4 / √2 = 13.4 mm/s) is above the presets' 5 mm/s threshold;
+        // the translation alone (2.8 mm/s) is below it.
+        assert!(both > 0.005 && v / 2f64.sqrt() < 0.005);
     }
 }

@@ -193,8 +193,11 @@ fn run_inputs_text(tasks: &[(DesignRun, u64)], preset: &ReposePreset) -> String 
 
 /// Preset fields added after result folders were recorded, at the value that reproduces the
 /// earlier runs: a record without the line ran with that value.
-const PRESET_LINES_ADDED_WITH_DEFAULTS: [&str; 2] =
-    ["    jkr_model: JkrEdem,", "    twisting_resistance: None,"];
+const PRESET_LINES_ADDED_WITH_DEFAULTS: [&str; 3] = [
+    "    jkr_model: JkrEdem,",
+    "    twisting_resistance: None,",
+    "    rest_measure: KineticEnergy,",
+];
 
 /// Resumption guard: `runs/inputs.txt` records the inputs of the folder's runs. A folder
 /// without it gets it; a folder whose runs came from other inputs (another preset file with
