@@ -316,13 +316,14 @@ pub fn elastic_plastic_rolling_torque(
     limit: f64,
 ) -> Vector3<f64> {
     let carried = super::mindlin::rotate_onto_tangent_plane(stored, normal);
-    spring_update(carried, rate, normal, spring_step, limit)
+    liggghts_epsd2_rolling_torque(carried, rate, normal, spring_step, limit)
 }
 
 /// The rolling spring as LIGGGHTS-PUBLIC 3.8 `rolling_model_epsd2.h` computes it (the formula, not
-/// the code): M ← M − k_r Δt (**s** − (**s**·**n**)**n**), |M| ≤ `limit`, with the stored M *not*
-/// carried onto the current tangent plane, so a contact that turns keeps a part of M along the
-/// new normal, which then acts as a twisting torque. [`elastic_plastic_rolling_torque`] projects it.
+/// the code): M ← M − k_r Δt (**s** − (**s**·**n**)**n**), |M| ≤ `limit` (≥ 0; scaled back onto
+/// it), with the stored M *not* carried onto the current tangent plane, so a contact that turns
+/// keeps a part of M along the new normal, which then acts as a twisting torque.
+/// [`elastic_plastic_rolling_torque`] projects it first and then takes this same step.
 #[inline]
 pub fn liggghts_epsd2_rolling_torque(
     stored: Vector3<f64>,
@@ -331,21 +332,8 @@ pub fn liggghts_epsd2_rolling_torque(
     spring_step: f64,
     limit: f64,
 ) -> Vector3<f64> {
-    spring_update(stored, rate, normal, spring_step, limit)
-}
-
-/// The spring step both forms share: M − k_r Δt (**s** − (**s**·**n**)**n**) from the carried
-/// torque M, scaled back onto |M| = `limit` (≥ 0) when it is longer.
-#[inline]
-fn spring_update(
-    carried: Vector3<f64>,
-    rate: Vector3<f64>,
-    normal: Vector3<f64>,
-    spring_step: f64,
-    limit: f64,
-) -> Vector3<f64> {
     let tangential_rate = rate - normal * rate.dot(&normal);
-    let trial = carried - tangential_rate * spring_step;
+    let trial = stored - tangential_rate * spring_step;
     let limit = limit.max(0.0);
     let trial_sq = trial.norm_squared();
     if trial_sq <= limit * limit {

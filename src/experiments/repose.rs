@@ -407,22 +407,21 @@ pub struct ReposeOutcome {
 
 /// rms particle speed √(2E_k/M) (m/s), translational and rotational energy together.
 pub fn rms_speed(world: &World) -> f64 {
-    let p = world.particles();
-    let mass: f64 = p.mass.iter().sum();
-    if mass <= 0.0 {
-        return 0.0;
-    }
-    (2.0 * p.kinetic_energy() / mass).sqrt()
+    speed_of_energy(world, world.particles().kinetic_energy())
 }
 
 /// rms translational speed √(Σ m|v|²/M) (m/s): [`rms_speed`] without the spins.
 pub fn rms_translational_speed(world: &World) -> f64 {
-    let p = world.particles();
-    let mass: f64 = p.mass.iter().sum();
+    speed_of_energy(world, world.particles().translational_kinetic_energy())
+}
+
+/// √(2E/M) over the World's total mass M (0 for an empty World).
+fn speed_of_energy(world: &World, energy_j: f64) -> f64 {
+    let mass: f64 = world.particles().mass.iter().sum();
     if mass <= 0.0 {
         return 0.0;
     }
-    (2.0 * p.translational_kinetic_energy() / mass).sqrt()
+    (2.0 * energy_j / mass).sqrt()
 }
 
 /// The smallest stability bound over soil–soil and soil–steel contacts of the smallest sphere.
