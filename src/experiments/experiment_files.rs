@@ -271,7 +271,7 @@ struct CriteriaSection {
     settle_rms_speed_m_s: f64,
     settle_max_s: f64,
     rest_rms_speed_m_s: f64,
-    /// `kinetic_energy` (default) or `translational`.
+    /// `kinetic_energy` (default), `translational` or `fastest_grain`.
     #[serde(default)]
     rest_measure: RestMeasure,
     rest_max_s: f64,

@@ -233,7 +233,7 @@ pub enum ReposeJkr {
     JkrHysteretic,
 }
 
-/// Which rms speed the rest criterion after the lift compares with
+/// Which speed the rest criterion after the lift compares with
 /// [`ReposePreset::rest_rms_speed_m_s`] (docs/repose.md, "Phases and criteria").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -244,16 +244,21 @@ pub enum RestMeasure {
     KineticEnergy,
     /// √(Σ m|v|²/M), translation only, [`rms_translational_speed`]: the pile's shape changes
     /// only where grains move, so a grain spinning in place (a single grain twisting on the
-    /// plate) does not hold the criterion up.
+    /// plate) does not hold the criterion up. An average over every grain: a local slide of a
+    /// few grains can be below it (docs/repose.md, finding 14).
     Translational,
+    /// max |v_i|, the fastest grain's translational speed, [`fastest_grain_speed`]: no grain
+    /// slides or rolls faster than the threshold, and spins in place do not count.
+    FastestGrain,
 }
 
 impl RestMeasure {
-    /// The measure's rms speed of the World (m/s).
-    pub fn rms_speed(self, world: &World) -> f64 {
+    /// The measure's speed of the World (m/s).
+    pub fn speed(self, world: &World) -> f64 {
         match self {
             Self::KineticEnergy => rms_speed(world),
             Self::Translational => rms_translational_speed(world),
+            Self::FastestGrain => fastest_grain_speed(world),
         }
     }
 }
@@ -299,10 +304,10 @@ pub struct ReposePreset {
     pub settle_rms_speed_m_s: f64,
     /// Longest settling time (s); a run that has not settled by then is refused.
     pub settle_max_s: f64,
-    /// Rest criterion after the lift: the rms speed of [`ReposePreset::rest_measure`] below
-    /// this (m/s).
+    /// Rest criterion after the lift: the speed of [`ReposePreset::rest_measure`] below this
+    /// (m/s; an rms speed by default, the largest grain speed under `FastestGrain`).
     pub rest_rms_speed_m_s: f64,
-    /// Which rms speed the rest criterion uses (translation and rotation by default).
+    /// Which speed the rest criterion uses (rms of translation and rotation by default).
     pub rest_measure: RestMeasure,
     /// Longest time after the lift (s); a pile not at rest by then is measured and flagged.
     pub rest_max_s: f64,
@@ -395,6 +400,8 @@ pub struct ReposeOutcome {
     pub final_rms_speed_m_s: f64,
     /// rms translational speed √(Σ m|v|²/M) when measured (m/s).
     pub final_rms_translational_speed_m_s: f64,
+    /// The fastest grain's translational speed when measured (m/s).
+    pub final_fastest_grain_speed_m_s: f64,
     /// Total steps.
     pub steps: u64,
     /// Wall-clock seconds of the simulation.
@@ -413,6 +420,16 @@ pub fn rms_speed(world: &World) -> f64 {
 /// rms translational speed √(Σ m|v|²/M) (m/s): [`rms_speed`] without the spins.
 pub fn rms_translational_speed(world: &World) -> f64 {
     speed_of_energy(world, world.particles().translational_kinetic_energy())
+}
+
+/// The largest translational speed max |v_i| of any grain (m/s; 0 for an empty World).
+pub fn fastest_grain_speed(world: &World) -> f64 {
+    world
+        .particles()
+        .velocity
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max)
 }
 
 /// √(2E/M) over the World's total mass M (0 for an empty World).
@@ -613,7 +630,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     let rest_start = world.step_count();
     let at_rest = loop {
         world.run(check_steps)?;
-        if preset.rest_measure.rms_speed(&world) < preset.rest_rms_speed_m_s {
+        if preset.rest_measure.speed(&world) < preset.rest_rms_speed_m_s {
             break true;
         }
         if world.step_count() - rest_start >= rest_steps_max {
@@ -653,6 +670,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         at_rest,
         final_rms_speed_m_s: rms_speed(&world),
         final_rms_translational_speed_m_s: rms_translational_speed(&world),
+        final_fastest_grain_speed_m_s: fastest_grain_speed(&world),
         steps,
         wall_s,
         us_per_particle_step: wall_s * 1e6 / (steps as f64 * p.len().max(1) as f64),
@@ -706,8 +724,10 @@ impl ReposeOutcome {
                 String::new()
             } else {
                 format!(
-                    " (NOT at rest: rms speed {:.4} m/s, translational {:.4} m/s)",
-                    self.final_rms_speed_m_s, self.final_rms_translational_speed_m_s
+                    " (NOT at rest: rms speed {:.4} m/s, translational {:.4} m/s, fastest grain {:.4} m/s)",
+                    self.final_rms_speed_m_s,
+                    self.final_rms_translational_speed_m_s,
+                    self.final_fastest_grain_speed_m_s
                 )
             },
             self.steps,
@@ -723,7 +743,8 @@ mod tests {
     use crate::particles::SphereSpec;
 
     /// Two free spheres of equal mass m, far apart: one at rest, one moving at v and spinning at
-    /// ω about z. √(2E_k/M) = √((m v² + I ω²)/(2m)) and √(Σ m|v|²/M) = v/√2, I = ⅖ m R².
+    /// ω about z. √(2E_k/M) = √((m v² + I ω²)/(2m)), √(Σ m|v|²/M) = v/√2 (I = ⅖ m R²) and the
+    /// fastest grain moves at v.
     #[test]
     fn the_translational_measure_leaves_out_the_spin() {
         let (r, v, omega) = (0.001, 0.004, 30.0);
@@ -748,14 +769,13 @@ mod tests {
         // Sums of four products: a few ulps.
         approx::assert_relative_eq!(rms_speed(&world), both, max_relative = 1e-14);
         approx::assert_relative_eq!(
-            RestMeasure::Translational.rms_speed(&world),
+            RestMeasure::Translational.speed(&world),
             v / 2f64.sqrt(),
             max_relative = 1e-14
         );
-        assert_eq!(
-            RestMeasure::KineticEnergy.rms_speed(&world),
-            rms_speed(&world)
-        );
+        assert_eq!(RestMeasure::KineticEnergy.speed(&world), rms_speed(&world));
+        // The fastest grain moves at v (a norm of one component: exact).
+        assert_eq!(RestMeasure::FastestGrain.speed(&world), v);
         // The spin alone (ω R √0.4 / √2 = 13.4 mm/s) is above the presets' 5 mm/s threshold;
         // the translation alone (2.8 mm/s) is below it.
         assert!(both > 0.005 && v / 2f64.sqrt() < 0.005);
