@@ -112,6 +112,8 @@ fn repose_expected(name: &str, k: f64, time_step: TimeStepRule, sectors: usize) 
         settle_max_s: 0.6,
         rest_rms_speed_m_s: 0.005,
         rest_measure: RestMeasure::KineticEnergy,
+        rest_angle_tolerance_deg: 0.1,
+        rest_window_s: 0.05,
         rest_max_s: 0.5,
         check_interval_s: 0.005,
         sectors,

@@ -271,11 +271,25 @@ struct CriteriaSection {
     settle_rms_speed_m_s: f64,
     settle_max_s: f64,
     rest_rms_speed_m_s: f64,
-    /// `kinetic_energy` (default), `translational` or `fastest_grain`.
+    /// `kinetic_energy` (default), `translational`, `fastest_grain` or `steady_angle`.
     #[serde(default)]
     rest_measure: RestMeasure,
+    /// `steady_angle`: largest change of the mean angle over the window (degrees; default 0.1).
+    #[serde(default = "default_rest_angle_tolerance_deg")]
+    rest_angle_tolerance_deg: f64,
+    /// `steady_angle`: the window (s; default 0.05).
+    #[serde(default = "default_rest_window_s")]
+    rest_window_s: f64,
     rest_max_s: f64,
     check_interval_s: f64,
+}
+
+fn default_rest_angle_tolerance_deg() -> f64 {
+    0.1
+}
+
+fn default_rest_window_s() -> f64 {
+    0.05
 }
 
 /// `[measurement]`.
@@ -436,6 +450,24 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
         ));
     }
 
+    finite_positive(
+        "criteria.rest_angle_tolerance_deg",
+        c.rest_angle_tolerance_deg,
+    )?;
+    if !(c.rest_window_s.is_finite()
+        && c.rest_window_s >= c.check_interval_s
+        && c.rest_window_s <= c.rest_max_s)
+    {
+        return Err(SandfishError::invalid(
+            "criteria.rest_window_s",
+            c.rest_window_s,
+            format!(
+                "[{}, {}] (from criteria.check_interval_s to criteria.rest_max_s)",
+                c.check_interval_s, c.rest_max_s
+            ),
+        ));
+    }
+
     let sectors = file.measurement.sectors;
     if !(2..=MAX_SECTORS).contains(&sectors) || !sectors.is_multiple_of(2) {
         return Err(SandfishError::invalid(
@@ -464,6 +496,8 @@ fn validate_repose(file: ReposeFile) -> Result<ReposeExperiment> {
             settle_max_s: c.settle_max_s,
             rest_rms_speed_m_s: c.rest_rms_speed_m_s,
             rest_measure: c.rest_measure,
+            rest_angle_tolerance_deg: c.rest_angle_tolerance_deg,
+            rest_window_s: c.rest_window_s,
             rest_max_s: c.rest_max_s,
             check_interval_s: c.check_interval_s,
             sectors,
@@ -505,12 +539,19 @@ impl ReposeExperiment {
             ),
             TimeStepRule::RayleighFraction(x) => format!("{x} × Rayleigh step"),
         };
+        let rest = match p.rest_measure {
+            RestMeasure::SteadyAngle => format!(
+                "rest: angle steady within {}° over {} s",
+                p.rest_angle_tolerance_deg, p.rest_window_s
+            ),
+            m => format!("rest ({m:?}) < {} m/s", p.rest_rms_speed_m_s),
+        };
         format!(
             "repose experiment `{}`: {}\n\
              grains: k = {} (diameters {}/{}/{} mm), fill solid fraction {}, rolling resistance {:?}, twisting {:?}, {:?}\n\
              apparatus: cylinder radius {} m ({} faces), fill {} m + {} m headroom, lift {} m/s\n\
              time step: {step}\n\
-             criteria: settle < {} m/s (≤ {} s), rest ({:?}) < {} m/s (≤ {} s), every {} s; {} sectors\n\
+             criteria: settle < {} m/s (≤ {} s), {rest} (≤ {} s), every {} s; {} sectors\n\
              factors A–K (paper units): {:?}; seed {}\n",
             p.name,
             self.description,
@@ -529,8 +570,6 @@ impl ReposeExperiment {
             p.lift_speed_m_s,
             p.settle_rms_speed_m_s,
             p.settle_max_s,
-            p.rest_measure,
-            p.rest_rms_speed_m_s,
             p.rest_max_s,
             p.check_interval_s,
             p.sectors,

@@ -1,6 +1,7 @@
 //! Experiments: a scenario, its run and its analysis, one file per experiment of the paper.
 //!
 //! - [`repose`]: the lifting-cylinder angle-of-repose test (§3.2.1, Figures 6–7).
+//! - [`repose_rest`]: when the pile is at rest after the lift (the criterion's measures).
 //! - [`repose_design`]: the paper's 46 calibration runs through that test, run concurrently.
 //! - [`repose_recalibration`]: the paper's PB / steepest-ascent / BBD / inverse chain on those angles.
 //! - [`soil_bin`], [`tool_run`], [`wedge`], [`swing`], [`study`], [`presets`]: a settled soil bin,
@@ -12,6 +13,7 @@ pub mod presets;
 pub mod repose;
 pub mod repose_design;
 pub mod repose_recalibration;
+pub mod repose_rest;
 pub mod soil_bin;
 pub mod study;
 pub mod swing;

@@ -30,6 +30,10 @@ use crate::{Result, SandfishError};
 use super::experiment_files::{
     REPOSE_PAPER_TOML, REPOSE_QUICK_TOML, REPOSE_REFERENCE_TOML, embedded_repose,
 };
+use super::repose_rest::{PileShape, SteadyShape};
+pub use super::repose_rest::{
+    RestMeasure, fastest_grain_speed, rms_speed, rms_translational_speed,
+};
 
 /// How far the tube is moved up once the lift is over (m), out of reach of every sphere.
 pub const PARKED_TUBE_LIFT_M: f64 = 1.0;
@@ -233,36 +237,6 @@ pub enum ReposeJkr {
     JkrHysteretic,
 }
 
-/// Which speed the rest criterion after the lift compares with
-/// [`ReposePreset::rest_rms_speed_m_s`] (docs/repose.md, "Phases and criteria").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RestMeasure {
-    /// √(2E_k/M) with translational and rotational energy, [`rms_speed`] (default; every run
-    /// recorded before session 13).
-    #[default]
-    KineticEnergy,
-    /// √(Σ m|v|²/M), translation only, [`rms_translational_speed`]: the pile's shape changes
-    /// only where grains move, so a grain spinning in place (a single grain twisting on the
-    /// plate) does not hold the criterion up. An average over every grain: a local slide of a
-    /// few grains can be below it (docs/repose.md, finding 14).
-    Translational,
-    /// max |v_i|, the fastest grain's translational speed, [`fastest_grain_speed`]: no grain
-    /// slides or rolls faster than the threshold, and spins in place do not count.
-    FastestGrain,
-}
-
-impl RestMeasure {
-    /// The measure's speed of the World (m/s).
-    pub fn speed(self, world: &World) -> f64 {
-        match self {
-            Self::KineticEnergy => rms_speed(world),
-            Self::Translational => rms_translational_speed(world),
-            Self::FastestGrain => fastest_grain_speed(world),
-        }
-    }
-}
-
 /// How the time step is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TimeStepRule {
@@ -305,10 +279,15 @@ pub struct ReposePreset {
     /// Longest settling time (s); a run that has not settled by then is refused.
     pub settle_max_s: f64,
     /// Rest criterion after the lift: the speed of [`ReposePreset::rest_measure`] below this
-    /// (m/s; an rms speed by default, the largest grain speed under `FastestGrain`).
+    /// (m/s; an rms speed by default, the largest grain speed under `FastestGrain`; unused under
+    /// `SteadyAngle`).
     pub rest_rms_speed_m_s: f64,
-    /// Which speed the rest criterion uses (rms of translation and rotation by default).
+    /// What the rest criterion watches (the rms speed of translation and rotation by default).
     pub rest_measure: RestMeasure,
+    /// `SteadyAngle`: the largest change of the mean angle over the window (degrees).
+    pub rest_angle_tolerance_deg: f64,
+    /// `SteadyAngle`: the window of checks the shape must hold over (s).
+    pub rest_window_s: f64,
     /// Longest time after the lift (s); a pile not at rest by then is measured and flagged.
     pub rest_max_s: f64,
     /// Interval between criterion checks (s).
@@ -412,33 +391,22 @@ pub struct ReposeOutcome {
     pub coarse_grain: CoarseGrainRecord,
 }
 
-/// rms particle speed √(2E_k/M) (m/s), translational and rotational energy together.
-pub fn rms_speed(world: &World) -> f64 {
-    speed_of_energy(world, world.particles().kinetic_energy())
-}
+/// Under `RestMeasure::SteadyAngle`, the largest change of the pile top over the window, in
+/// smallest radii: a tenth of a radius, far below a grain rolling off the top.
+pub const STEADY_TOP_TOLERANCE_RADII: f64 = 0.1;
 
-/// rms translational speed √(Σ m|v|²/M) (m/s): [`rms_speed`] without the spins.
-pub fn rms_translational_speed(world: &World) -> f64 {
-    speed_of_energy(world, world.particles().translational_kinetic_energy())
-}
-
-/// The largest translational speed max |v_i| of any grain (m/s; 0 for an empty World).
-pub fn fastest_grain_speed(world: &World) -> f64 {
-    world
-        .particles()
-        .velocity
-        .iter()
-        .map(|v| v.norm())
-        .fold(0.0, f64::max)
-}
-
-/// √(2E/M) over the World's total mass M (0 for an empty World).
-fn speed_of_energy(world: &World, energy_j: f64) -> f64 {
-    let mass: f64 = world.particles().mass.iter().sum();
-    if mass <= 0.0 {
-        return 0.0;
+/// The pile's measured mean angle (`None` without a flank) and its top.
+fn pile_shape(world: &World, options: &ReposeOptions) -> PileShape {
+    let pile = pile_in_id_order(world);
+    PileShape {
+        angle_deg: measure_repose_angle(&pile, options)
+            .ok()
+            .map(|m| m.mean_angle_deg),
+        top_m: pile
+            .iter()
+            .map(|p| p.position_m.z + p.radius_m)
+            .fold(0.0, f64::max),
     }
-    (2.0 * energy_j / mass).sqrt()
 }
 
 /// The smallest stability bound over soil–soil and soil–steel contacts of the smallest sphere.
@@ -628,9 +596,25 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     // 3. Come to rest.
     let rest_steps_max = (preset.rest_max_s / dt).ceil() as u64;
     let rest_start = world.step_count();
+    let options = ReposeOptions {
+        axis_xy_m: Some((0.0, 0.0)),
+        sectors: preset.sectors,
+        ..ReposeOptions::default()
+    };
+    // The window spans rest_window_s: one check more than the intervals it holds.
+    let window_checks = (preset.rest_window_s / preset.check_interval_s).round() as usize + 1;
+    let mut steady = SteadyShape::new(
+        window_checks,
+        preset.rest_angle_tolerance_deg,
+        STEADY_TOP_TOLERANCE_RADII * r_min,
+    );
     let at_rest = loop {
         world.run(check_steps)?;
-        if preset.rest_measure.speed(&world) < preset.rest_rms_speed_m_s {
+        let still = match preset.rest_measure.speed(&world) {
+            Some(speed) => speed < preset.rest_rms_speed_m_s,
+            None => steady.push(pile_shape(&world, &options)),
+        };
+        if still {
             break true;
         }
         if world.step_count() - rest_start >= rest_steps_max {
@@ -647,14 +631,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         .iter()
         .map(|&s| p.angular_velocity[s])
         .collect();
-    let measurement = measure_repose_angle(
-        &pile,
-        &ReposeOptions {
-            axis_xy_m: Some((0.0, 0.0)),
-            sectors: preset.sectors,
-            ..ReposeOptions::default()
-        },
-    );
+    let measurement = measure_repose_angle(&pile, &options);
     let steps = world.step_count();
     Ok(ReposeOutcome {
         measurement,
@@ -734,50 +711,5 @@ impl ReposeOutcome {
             self.wall_s,
             self.us_per_particle_step
         )
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::particles::SphereSpec;
-
-    /// Two free spheres of equal mass m, far apart: one at rest, one moving at v and spinning at
-    /// ω about z. √(2E_k/M) = √((m v² + I ω²)/(2m)), √(Σ m|v|²/M) = v/√2 (I = ⅖ m R²) and the
-    /// fastest grain moves at v.
-    #[test]
-    fn the_translational_measure_leaves_out_the_spin() {
-        let (r, v, omega) = (0.001, 0.004, 30.0);
-        let soil = Material::new(20.0e6, 0.4, 2100.0).unwrap();
-        let mut b = WorldBuilder::new();
-        let s = b.add_material(soil);
-        b.set_interaction(
-            s,
-            s,
-            InteractionPair::new(0.5, 0.5, 0.0, 0.0, CohesionModel::None).unwrap(),
-        );
-        b.add_sphere(SphereSpec::at_rest(Vector3::zeros(), r, s));
-        b.add_sphere(
-            SphereSpec::at_rest(Vector3::new(0.01, 0.0, 0.0), r, s)
-                .with_velocity(Vector3::new(v, 0.0, 0.0))
-                .with_angular_velocity(Vector3::new(0.0, 0.0, omega)),
-        );
-        b.time_step(1.0e-6);
-        let world = b.build().unwrap();
-        let spin_speed_sq = 0.4 * r * r * omega * omega;
-        let both = ((v * v + spin_speed_sq) / 2.0).sqrt();
-        // Sums of four products: a few ulps.
-        approx::assert_relative_eq!(rms_speed(&world), both, max_relative = 1e-14);
-        approx::assert_relative_eq!(
-            RestMeasure::Translational.speed(&world),
-            v / 2f64.sqrt(),
-            max_relative = 1e-14
-        );
-        assert_eq!(RestMeasure::KineticEnergy.speed(&world), rms_speed(&world));
-        // The fastest grain moves at v (a norm of one component: exact).
-        assert_eq!(RestMeasure::FastestGrain.speed(&world), v);
-        // The spin alone (ω R √0.4 / √2 = 13.4 mm/s) is above the presets' 5 mm/s threshold;
-        // the translation alone (2.8 mm/s) is below it.
-        assert!(both > 0.005 && v / 2f64.sqrt() < 0.005);
     }
 }

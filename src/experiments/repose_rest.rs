@@ -1,0 +1,219 @@
+//! When the pile is at rest after the lift: the measures the rest criterion can compare
+//! (docs/repose.md, "Phases and criteria", and finding 14 for what each misses).
+//!
+//! The speeds are mass-weighted averages or a maximum over the World's spheres; the steady shape
+//! is the measured angle itself, compared over a window of checks. Tests: the unit tests below
+//! (closed forms of the speeds, the window's rules) and `tests/experiment_scenarios.rs` (the
+//! file keys).
+
+use std::collections::VecDeque;
+
+use crate::world::World;
+
+/// Which quantity the rest criterion after the lift watches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RestMeasure {
+    /// √(2E_k/M) with translational and rotational energy, [`rms_speed`], below the rest
+    /// threshold (default; every run recorded before session 13).
+    #[default]
+    KineticEnergy,
+    /// √(Σ m|v|²/M), translation only, [`rms_translational_speed`], below the threshold: the
+    /// pile's shape changes only where grains move, so a grain spinning in place (a single grain
+    /// twisting on the plate) does not hold the criterion up. An average over every grain: a
+    /// local slide of a few grains can be below it (finding 14).
+    Translational,
+    /// max |v_i|, the fastest grain's translational speed, [`fastest_grain_speed`], below the
+    /// threshold: no grain slides or rolls faster, and spins in place do not count. One rattler
+    /// rolling over the surface holds it up.
+    FastestGrain,
+    /// The measured pile itself, [`SteadyShape`]: over a window of checks the mean angle (or,
+    /// for a column without a flank, the absence of one) and the pile top do not change by more
+    /// than the tolerances. No speed threshold.
+    SteadyAngle,
+}
+
+impl RestMeasure {
+    /// The measure's speed of the World (m/s); `None` for [`RestMeasure::SteadyAngle`], which
+    /// watches the shape, not a speed.
+    pub fn speed(self, world: &World) -> Option<f64> {
+        match self {
+            Self::KineticEnergy => Some(rms_speed(world)),
+            Self::Translational => Some(rms_translational_speed(world)),
+            Self::FastestGrain => Some(fastest_grain_speed(world)),
+            Self::SteadyAngle => None,
+        }
+    }
+}
+
+/// rms particle speed √(2E_k/M) (m/s), translational and rotational energy together.
+pub fn rms_speed(world: &World) -> f64 {
+    speed_of_energy(world, world.particles().kinetic_energy())
+}
+
+/// rms translational speed √(Σ m|v|²/M) (m/s): [`rms_speed`] without the spins.
+pub fn rms_translational_speed(world: &World) -> f64 {
+    speed_of_energy(world, world.particles().translational_kinetic_energy())
+}
+
+/// The largest translational speed max |v_i| of any grain (m/s; 0 for an empty World).
+pub fn fastest_grain_speed(world: &World) -> f64 {
+    world
+        .particles()
+        .velocity
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max)
+}
+
+/// √(2E/M) over the World's total mass M (0 for an empty World).
+fn speed_of_energy(world: &World, energy_j: f64) -> f64 {
+    let mass: f64 = world.particles().mass.iter().sum();
+    if mass <= 0.0 {
+        return 0.0;
+    }
+    (2.0 * energy_j / mass).sqrt()
+}
+
+/// The pile at one check: its mean angle (`None`: no measurable flank) and its top (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PileShape {
+    pub angle_deg: Option<f64>,
+    pub top_m: f64,
+}
+
+/// The last `checks` pile shapes. Steady when the window is full, the top's range is at most
+/// `height_tolerance_m` and either every shape has an angle, with range at most
+/// `angle_tolerance_deg`, or none has (a column standing still). A window that mixes the two
+/// is a pile still changing.
+#[derive(Debug, Clone)]
+pub struct SteadyShape {
+    window: VecDeque<PileShape>,
+    checks: usize,
+    angle_tolerance_deg: f64,
+    height_tolerance_m: f64,
+}
+
+impl SteadyShape {
+    /// A window of `checks` (≥ 2) shapes.
+    pub fn new(checks: usize, angle_tolerance_deg: f64, height_tolerance_m: f64) -> Self {
+        let checks = checks.max(2);
+        SteadyShape {
+            window: VecDeque::with_capacity(checks),
+            checks,
+            angle_tolerance_deg,
+            height_tolerance_m,
+        }
+    }
+
+    /// Adds the newest shape (dropping the oldest beyond the window); whether the pile is now
+    /// steady.
+    pub fn push(&mut self, shape: PileShape) -> bool {
+        if self.window.len() == self.checks {
+            self.window.pop_front();
+        }
+        self.window.push_back(shape);
+        if self.window.len() < self.checks {
+            return false;
+        }
+        let range = |values: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+            hi - lo
+        };
+        if range(&mut self.window.iter().map(|s| s.top_m)) > self.height_tolerance_m {
+            return false;
+        }
+        let angles: Vec<f64> = self.window.iter().filter_map(|s| s.angle_deg).collect();
+        if angles.is_empty() {
+            return true;
+        }
+        angles.len() == self.checks
+            && range(&mut angles.iter().copied()) <= self.angle_tolerance_deg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::CohesionModel;
+    use crate::material::{InteractionPair, Material};
+    use crate::particles::SphereSpec;
+    use crate::world::WorldBuilder;
+    use nalgebra::Vector3;
+
+    /// Two free spheres of equal mass m, far apart: one at rest, one moving at v and spinning at
+    /// ω about z. √(2E_k/M) = √((m v² + I ω²)/(2m)), √(Σ m|v|²/M) = v/√2 (I = ⅖ m R²) and the
+    /// fastest grain moves at v.
+    #[test]
+    fn the_translational_measure_leaves_out_the_spin() {
+        let (r, v, omega) = (0.001, 0.004, 30.0);
+        let soil = Material::new(20.0e6, 0.4, 2100.0).unwrap();
+        let mut b = WorldBuilder::new();
+        let s = b.add_material(soil);
+        b.set_interaction(
+            s,
+            s,
+            InteractionPair::new(0.5, 0.5, 0.0, 0.0, CohesionModel::None).unwrap(),
+        );
+        b.add_sphere(SphereSpec::at_rest(Vector3::zeros(), r, s));
+        b.add_sphere(
+            SphereSpec::at_rest(Vector3::new(0.01, 0.0, 0.0), r, s)
+                .with_velocity(Vector3::new(v, 0.0, 0.0))
+                .with_angular_velocity(Vector3::new(0.0, 0.0, omega)),
+        );
+        b.time_step(1.0e-6);
+        let world = b.build().unwrap();
+        let spin_speed_sq = 0.4 * r * r * omega * omega;
+        let both = ((v * v + spin_speed_sq) / 2.0).sqrt();
+        // Sums of four products: a few ulps.
+        approx::assert_relative_eq!(rms_speed(&world), both, max_relative = 1e-14);
+        approx::assert_relative_eq!(
+            RestMeasure::Translational.speed(&world).unwrap(),
+            v / 2f64.sqrt(),
+            max_relative = 1e-14
+        );
+        assert_eq!(
+            RestMeasure::KineticEnergy.speed(&world),
+            Some(rms_speed(&world))
+        );
+        // The fastest grain moves at v (a norm of one component: exact).
+        assert_eq!(RestMeasure::FastestGrain.speed(&world), Some(v));
+        assert_eq!(RestMeasure::SteadyAngle.speed(&world), None);
+        // The spin alone (ω R √0.4 / √2 = 13.4 mm/s) is above the presets' 5 mm/s threshold;
+        // the translation alone (2.8 mm/s) is below it.
+        assert!(both > 0.005 && v / 2f64.sqrt() < 0.005);
+    }
+
+    fn shape(angle_deg: Option<f64>, top_m: f64) -> PileShape {
+        PileShape { angle_deg, top_m }
+    }
+
+    #[test]
+    fn a_shape_is_steady_only_over_a_full_window_within_both_tolerances() {
+        let mut s = SteadyShape::new(3, 0.1, 1e-4);
+        // Not before the window is full.
+        assert!(!s.push(shape(Some(40.0), 0.04)));
+        assert!(!s.push(shape(Some(40.05), 0.04)));
+        assert!(s.push(shape(Some(40.08), 0.04)));
+        // The oldest (40.0) leaves; 40.05..40.25 spans 0.2° > 0.1°.
+        assert!(!s.push(shape(Some(40.25), 0.04)));
+        assert!(!s.push(shape(Some(40.25), 0.04)));
+        assert!(s.push(shape(Some(40.25), 0.04)));
+        // The top drops by 2e-4 m (a grain rolls off the top): not steady until it leaves.
+        assert!(!s.push(shape(Some(40.25), 0.0398)));
+        assert!(!s.push(shape(Some(40.25), 0.0398)));
+        assert!(s.push(shape(Some(40.25), 0.0398)));
+    }
+
+    #[test]
+    fn a_column_without_a_flank_is_steady_but_a_mixed_window_is_not() {
+        let mut s = SteadyShape::new(2, 0.1, 1e-4);
+        assert!(!s.push(shape(None, 0.045)));
+        assert!(s.push(shape(None, 0.045)));
+        // A flank appears: the window mixes a column and a pile.
+        assert!(!s.push(shape(Some(60.0), 0.045)));
+        assert!(s.push(shape(Some(60.0), 0.045)));
+    }
+}
