@@ -123,11 +123,17 @@ pub struct ReposeMeasurement {
     pub profile: Vec<ProfilePoint>,
 }
 
-/// Measure the angle of repose of `particles` (steps 1–5 of the module docs).
-pub fn measure_repose_angle(
-    particles: &[PileParticle],
-    options: &ReposeOptions,
-) -> Result<ReposeMeasurement> {
+/// Steps 1–3 of the module docs: the axis, the pile height and the surface profile, with the
+/// slope band (lo, hi) in metres above the floor.
+struct SurfaceProfile {
+    axis: (f64, f64),
+    pile_height: f64,
+    band: (f64, f64),
+    sector_width: f64,
+    profile: Vec<ProfilePoint>,
+}
+
+fn surface_profile(particles: &[PileParticle], options: &ReposeOptions) -> Result<SurfaceProfile> {
     validate(particles, options)?;
     let z0 = options.floor_z_m;
     let r_max = particles.iter().map(|p| p.radius_m).fold(0.0, f64::max);
@@ -183,58 +189,119 @@ pub fn measure_repose_angle(
             }
         })
         .collect();
+    Ok(SurfaceProfile {
+        axis,
+        pile_height,
+        band: (lo, hi),
+        sector_width,
+        profile,
+    })
+}
 
-    // Step 4: a first fit on the height band, then the band converted to a radial range with
-    // that line and the fit repeated on points selected by radius. Selecting on the fitted
-    // variable h would cut off the low points at the toe end and the high points at the top
-    // end and flatten the line (truncation bias); selecting on ρ does not.
-    let mut in_fit = vec![false; profile.len()];
-    let mut fits = Vec::with_capacity(s_count);
-    for s in 0..s_count {
-        let select = |keep: &dyn Fn(&ProfilePoint) -> bool| -> Vec<usize> {
-            (0..profile.len())
-                .filter(|&k| profile[k].sector == s && keep(&profile[k]))
-                .collect()
-        };
-        let by_height = select(&|q| q.height_m >= lo && q.height_m <= hi);
-        let first = fit_points(&profile, &by_height);
-        let chosen = match first {
-            Some(f) if f.slope < 0.0 => {
-                let rho_lo = (f.intercept - hi) / -f.slope;
-                let rho_hi = (f.intercept - lo) / -f.slope;
-                select(&|q| q.radial_m >= rho_lo && q.radial_m <= rho_hi)
-            }
-            _ => by_height,
-        };
-        let fit = fit_points(&profile, &chosen).ok_or_else(|| too_small(format!(
-            "sector {s} (azimuth {:.0}°) has {} surface points in the slope region {:.0}–{:.0} % of the \
-             pile height {:.4} m, need at least {MIN_POINTS_PER_SECTOR} with a spread in radius",
-            s as f64 * sector_width,
-            chosen.len(),
-            100.0 * options.slope_band.0,
-            100.0 * options.slope_band.1,
-            pile_height
-        )))?;
-        if fit.slope >= 0.0 {
-            return Err(too_small(format!(
-                "sector {s}: the surface rises outward (slope {:.3}); not a pile around axis ({:.4}, {:.4}) m",
-                fit.slope, axis.0, axis.1
-            )));
+/// Step 4 for sector `s`: a first fit on the height band, then the band converted to a radial
+/// range with that line and the fit repeated on points selected by radius. Selecting on the
+/// fitted variable h would cut off the low points at the toe end and the high points at the top
+/// end and flatten the line (truncation bias); selecting on ρ does not. Returns the fit and the
+/// profile points it used.
+fn fit_sector(
+    surface: &SurfaceProfile,
+    s: usize,
+    options: &ReposeOptions,
+) -> Result<(SectorFit, Vec<usize>)> {
+    let SurfaceProfile {
+        axis,
+        pile_height,
+        band: (lo, hi),
+        sector_width,
+        ref profile,
+    } = *surface;
+    let select = |keep: &dyn Fn(&ProfilePoint) -> bool| -> Vec<usize> {
+        (0..profile.len())
+            .filter(|&k| profile[k].sector == s && keep(&profile[k]))
+            .collect()
+    };
+    let by_height = select(&|q| q.height_m >= lo && q.height_m <= hi);
+    let first = fit_points(profile, &by_height);
+    let chosen = match first {
+        Some(f) if f.slope < 0.0 => {
+            let rho_lo = (f.intercept - hi) / -f.slope;
+            let rho_hi = (f.intercept - lo) / -f.slope;
+            select(&|q| q.radial_m >= rho_lo && q.radial_m <= rho_hi)
         }
-        for &k in &chosen {
-            in_fit[k] = true;
-        }
-        let angle = (-fit.slope).atan();
-        fits.push(SectorFit {
+        _ => by_height,
+    };
+    let fit = fit_points(profile, &chosen).ok_or_else(|| too_small(format!(
+        "sector {s} (azimuth {:.0}°) has {} surface points in the slope region {:.0}–{:.0} % of the \
+         pile height {:.4} m, need at least {MIN_POINTS_PER_SECTOR} with a spread in radius",
+        s as f64 * sector_width,
+        chosen.len(),
+        100.0 * options.slope_band.0,
+        100.0 * options.slope_band.1,
+        pile_height
+    )))?;
+    if fit.slope >= 0.0 {
+        return Err(too_small(format!(
+            "sector {s}: the surface rises outward (slope {:.3}); not a pile around axis ({:.4}, {:.4}) m",
+            fit.slope, axis.0, axis.1
+        )));
+    }
+    let angle = (-fit.slope).atan();
+    let points = chosen.len();
+    Ok((
+        SectorFit {
             sector: s,
             azimuth_deg: s as f64 * sector_width,
             intercept_m: fit.intercept,
             slope: fit.slope,
             angle_deg: angle.to_degrees(),
             angle_se_deg: (fit.slope_se / (1.0 + fit.slope * fit.slope)).to_degrees(),
-            points: chosen.len(),
-        });
+            points,
+        },
+        chosen,
+    ))
+}
+
+/// Each sector's angle (degrees), `None` where that sector has no measurable flank (too few
+/// surface points in its slope band, or a surface rising outward), with the pile height (m):
+/// what [`measure_repose_angle`] would fit, sector by sector, for a pile that stands in part.
+/// Errors only where the pile as a whole is refused (too few particles, bad options).
+pub fn sector_angles_deg(
+    particles: &[PileParticle],
+    options: &ReposeOptions,
+) -> Result<(Vec<Option<f64>>, f64)> {
+    let surface = surface_profile(particles, options)?;
+    let angles = (0..options.sectors)
+        .map(|s| {
+            fit_sector(&surface, s, options)
+                .ok()
+                .map(|(f, _)| f.angle_deg)
+        })
+        .collect();
+    Ok((angles, surface.pile_height))
+}
+
+/// Measure the angle of repose of `particles` (steps 1–5 of the module docs).
+pub fn measure_repose_angle(
+    particles: &[PileParticle],
+    options: &ReposeOptions,
+) -> Result<ReposeMeasurement> {
+    let surface = surface_profile(particles, options)?;
+    let s_count = options.sectors;
+    let mut in_fit = vec![false; surface.profile.len()];
+    let mut fits = Vec::with_capacity(s_count);
+    for s in 0..s_count {
+        let (fit, chosen) = fit_sector(&surface, s, options)?;
+        for &k in &chosen {
+            in_fit[k] = true;
+        }
+        fits.push(fit);
     }
+    let SurfaceProfile {
+        axis,
+        pile_height,
+        profile,
+        ..
+    } = surface;
     let profile: Vec<ProfilePoint> = profile
         .into_iter()
         .zip(in_fit)

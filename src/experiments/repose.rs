@@ -13,7 +13,7 @@ use std::time::Instant;
 use nalgebra::Vector3;
 
 use crate::analysis::repose_angle::{
-    PileParticle, ReposeMeasurement, ReposeOptions, measure_repose_angle,
+    PileParticle, ReposeMeasurement, ReposeOptions, measure_repose_angle, sector_angles_deg,
 };
 use crate::coarse_grain::{CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain};
 use crate::contact::rolling::RollingResistance;
@@ -279,8 +279,8 @@ pub struct ReposePreset {
     /// Longest settling time (s); a run that has not settled by then is refused.
     pub settle_max_s: f64,
     /// Rest criterion after the lift: the speed of [`ReposePreset::rest_measure`] below this
-    /// (m/s; an rms speed by default, the largest grain speed under `FastestGrain`; unused under
-    /// `SteadyAngle`).
+    /// (m/s; an rms speed by default, the largest grain speed under `FastestGrain`, the rms
+    /// translational speed beside the steady shape under `SteadyAngle`).
     pub rest_rms_speed_m_s: f64,
     /// What the rest criterion watches (the rms speed of translation and rotation by default).
     pub rest_measure: RestMeasure,
@@ -395,17 +395,19 @@ pub struct ReposeOutcome {
 /// smallest radii: a tenth of a radius, far below a grain rolling off the top.
 pub const STEADY_TOP_TOLERANCE_RADII: f64 = 0.1;
 
-/// The pile's measured mean angle (`None` without a flank) and its top.
+/// The pile's sector angles (`None` where a sector has no flank) and its top; a pile the
+/// measurement refuses as a whole (too few grains) has no sector angles.
 fn pile_shape(world: &World, options: &ReposeOptions) -> PileShape {
     let pile = pile_in_id_order(world);
+    let top_m = pile
+        .iter()
+        .map(|p| p.position_m.z + p.radius_m)
+        .fold(0.0, f64::max);
     PileShape {
-        angle_deg: measure_repose_angle(&pile, options)
-            .ok()
-            .map(|m| m.mean_angle_deg),
-        top_m: pile
-            .iter()
-            .map(|p| p.position_m.z + p.radius_m)
-            .fold(0.0, f64::max),
+        sector_angles_deg: sector_angles_deg(&pile, options)
+            .map(|(angles, _)| angles)
+            .unwrap_or_default(),
+        top_m,
     }
 }
 
@@ -612,7 +614,11 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         world.run(check_steps)?;
         let still = match preset.rest_measure.speed(&world) {
             Some(speed) => speed < preset.rest_rms_speed_m_s,
-            None => steady.push(pile_shape(&world, &options)),
+            // The shape is pushed at every check, so the window has no gaps.
+            None => {
+                let held = steady.push(pile_shape(&world, &options));
+                held && rms_translational_speed(&world) < preset.rest_rms_speed_m_s
+            }
         };
         if still {
             break true;

@@ -27,15 +27,16 @@ pub enum RestMeasure {
     /// threshold: no grain slides or rolls faster, and spins in place do not count. One rattler
     /// rolling over the surface holds it up.
     FastestGrain,
-    /// The measured pile itself, [`SteadyShape`]: over a window of checks the mean angle (or,
-    /// for a column without a flank, the absence of one) and the pile top do not change by more
-    /// than the tolerances. No speed threshold.
+    /// The measured pile itself, [`SteadyShape`]: over a window of checks every sector's angle
+    /// (or the absence of its flank) and the pile top do not change by more than the
+    /// tolerances, and the rms translational speed is below the threshold (so a column just
+    /// freed by the tube, whose shape has not yet begun to change, is not taken for a pile).
     SteadyAngle,
 }
 
 impl RestMeasure {
     /// The measure's speed of the World (m/s); `None` for [`RestMeasure::SteadyAngle`], which
-    /// watches the shape, not a speed.
+    /// watches the shape first.
     pub fn speed(self, world: &World) -> Option<f64> {
         match self {
             Self::KineticEnergy => Some(rms_speed(world)),
@@ -75,17 +76,18 @@ fn speed_of_energy(world: &World, energy_j: f64) -> f64 {
     (2.0 * energy_j / mass).sqrt()
 }
 
-/// The pile at one check: its mean angle (`None`: no measurable flank) and its top (m).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The pile at one check: each sector's angle (`None`: that sector has no measurable flank;
+/// [`sector_angles_deg`](crate::analysis::repose_angle::sector_angles_deg)) and its top (m).
+#[derive(Debug, Clone, PartialEq)]
 pub struct PileShape {
-    pub angle_deg: Option<f64>,
+    pub sector_angles_deg: Vec<Option<f64>>,
     pub top_m: f64,
 }
 
 /// The last `checks` pile shapes. Steady when the window is full, the top's range is at most
-/// `height_tolerance_m` and either every shape has an angle, with range at most
-/// `angle_tolerance_deg`, or none has (a column standing still). A window that mixes the two
-/// is a pile still changing.
+/// `height_tolerance_m`, the same sectors have a flank at every check, and each of those
+/// sectors' angles ranges over at most `angle_tolerance_deg`. A sector whose flank comes or
+/// goes within the window is a pile still changing; a column without any flank can be steady.
 #[derive(Debug, Clone)]
 pub struct SteadyShape {
     window: VecDeque<PileShape>,
@@ -106,8 +108,8 @@ impl SteadyShape {
         }
     }
 
-    /// Adds the newest shape (dropping the oldest beyond the window); whether the pile is now
-    /// steady.
+    /// Adds the newest shape (dropping the oldest beyond the window); whether the pile has held
+    /// its shape over the whole window.
     pub fn push(&mut self, shape: PileShape) -> bool {
         if self.window.len() == self.checks {
             self.window.pop_front();
@@ -125,12 +127,19 @@ impl SteadyShape {
         if range(&mut self.window.iter().map(|s| s.top_m)) > self.height_tolerance_m {
             return false;
         }
-        let angles: Vec<f64> = self.window.iter().filter_map(|s| s.angle_deg).collect();
-        if angles.is_empty() {
-            return true;
-        }
-        angles.len() == self.checks
-            && range(&mut angles.iter().copied()) <= self.angle_tolerance_deg
+        let newest = &self.window[self.checks - 1].sector_angles_deg;
+        let same_flanks = self.window.iter().all(|s| {
+            s.sector_angles_deg.len() == newest.len()
+                && s.sector_angles_deg
+                    .iter()
+                    .zip(newest)
+                    .all(|(a, b)| a.is_some() == b.is_some())
+        });
+        same_flanks
+            && (0..newest.len()).all(|k| {
+                range(&mut self.window.iter().filter_map(|s| s.sector_angles_deg[k])).max(0.0)
+                    <= self.angle_tolerance_deg
+            })
     }
 }
 
@@ -186,8 +195,12 @@ mod tests {
         assert!(both > 0.005 && v / 2f64.sqrt() < 0.005);
     }
 
+    /// A two-sector pile: both flanks at `angle_deg`, or none.
     fn shape(angle_deg: Option<f64>, top_m: f64) -> PileShape {
-        PileShape { angle_deg, top_m }
+        PileShape {
+            sector_angles_deg: vec![angle_deg, angle_deg],
+            top_m,
+        }
     }
 
     #[test]
@@ -208,12 +221,21 @@ mod tests {
     }
 
     #[test]
-    fn a_column_without_a_flank_is_steady_but_a_mixed_window_is_not() {
+    fn a_flank_that_comes_or_moves_in_one_sector_is_not_steady() {
         let mut s = SteadyShape::new(2, 0.1, 1e-4);
+        // A column without a flank holds.
         assert!(!s.push(shape(None, 0.045)));
         assert!(s.push(shape(None, 0.045)));
         // A flank appears: the window mixes a column and a pile.
         assert!(!s.push(shape(Some(60.0), 0.045)));
         assert!(s.push(shape(Some(60.0), 0.045)));
+        // Standing in part: sector 1 without a flank while sector 0 slides from 60° to 55°.
+        let part = |a0: f64| PileShape {
+            sector_angles_deg: vec![Some(a0), None],
+            top_m: 0.045,
+        };
+        assert!(!s.push(part(60.0)));
+        assert!(!s.push(part(55.0)));
+        assert!(s.push(part(55.0)));
     }
 }
