@@ -262,22 +262,21 @@ fn fit_sector(
 }
 
 /// Each sector's angle (degrees), `None` where that sector has no measurable flank (too few
-/// surface points in its slope band, or a surface rising outward), with the pile height (m):
-/// what [`measure_repose_angle`] would fit, sector by sector, for a pile that stands in part.
+/// surface points in its slope band, or a surface rising outward): what
+/// [`measure_repose_angle`] fits, sector by sector, also for a pile that stands in part.
 /// Errors only where the pile as a whole is refused (too few particles, bad options).
 pub fn sector_angles_deg(
     particles: &[PileParticle],
     options: &ReposeOptions,
-) -> Result<(Vec<Option<f64>>, f64)> {
+) -> Result<Vec<Option<f64>>> {
     let surface = surface_profile(particles, options)?;
-    let angles = (0..options.sectors)
+    Ok((0..options.sectors)
         .map(|s| {
             fit_sector(&surface, s, options)
                 .ok()
                 .map(|(f, _)| f.angle_deg)
         })
-        .collect();
-    Ok((angles, surface.pile_height))
+        .collect())
 }
 
 /// Measure the angle of repose of `particles` (steps 1–5 of the module docs).
@@ -761,6 +760,10 @@ mod tests {
                 "cone {angle}: {}",
                 m.mean_angle_deg
             );
+            // Sector by sector, the same fits (the same code path: bit-identical).
+            let per_sector = sector_angles_deg(&pile, &ReposeOptions::default()).unwrap();
+            let fitted: Vec<Option<f64>> = m.sectors.iter().map(|f| Some(f.angle_deg)).collect();
+            assert_eq!(per_sector, fitted);
             // The estimated uncertainty must be small enough that the 1° test means something.
             assert!(m.mean_se_deg < 0.5, "cone {angle}: se {}", m.mean_se_deg);
             // Footprint centroid: within 2 mm of the true axis (sampling noise of ~10² bottom
@@ -866,6 +869,12 @@ mod tests {
             })
             .collect();
         assert!(measure_repose_angle(&flat, &ReposeOptions::default()).is_err());
+        // Sector by sector the flat layer is a pile without flanks; too few grains is no pile.
+        assert_eq!(
+            sector_angles_deg(&flat, &ReposeOptions::default()).unwrap(),
+            vec![None; 8]
+        );
+        assert!(sector_angles_deg(&few, &ReposeOptions::default()).is_err());
         let odd = ReposeOptions {
             sectors: 7,
             ..ReposeOptions::default()

@@ -284,7 +284,7 @@ pub struct ReposePreset {
     pub rest_rms_speed_m_s: f64,
     /// What the rest criterion watches (the rms speed of translation and rotation by default).
     pub rest_measure: RestMeasure,
-    /// `SteadyAngle`: the largest change of the mean angle over the window (degrees).
+    /// `SteadyAngle`: the largest change of each sector's angle over the window (degrees).
     pub rest_angle_tolerance_deg: f64,
     /// `SteadyAngle`: the window of checks the shape must hold over (s).
     pub rest_window_s: f64,
@@ -404,9 +404,7 @@ fn pile_shape(world: &World, options: &ReposeOptions) -> PileShape {
         .map(|p| p.position_m.z + p.radius_m)
         .fold(0.0, f64::max);
     PileShape {
-        sector_angles_deg: sector_angles_deg(&pile, options)
-            .map(|(angles, _)| angles)
-            .unwrap_or_default(),
+        sector_angles_deg: sector_angles_deg(&pile, options).unwrap_or_default(),
         top_m,
     }
 }
