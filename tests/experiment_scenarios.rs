@@ -869,6 +869,42 @@ fn repose_files_choose_the_rest_measure() {
             .summary()
             .contains("rest (Translational) < 0.005 m/s")
     );
+    let fastest = ReposeExperiment::from_toml_str(&with("\"fastest_grain\""), "t").unwrap();
+    assert_eq!(fastest.preset.rest_measure, RestMeasure::FastestGrain);
+    let steady = ReposeExperiment::from_toml_str(&with("\"steady_angle\""), "t").unwrap();
+    assert_eq!(steady.preset.rest_measure, RestMeasure::SteadyAngle);
+    // Absent tolerance and window: 0.1° over 0.05 s.
+    assert_eq!(
+        (
+            steady.preset.rest_angle_tolerance_deg,
+            steady.preset.rest_window_s
+        ),
+        (0.1, 0.05)
+    );
+    assert!(steady.summary().contains(
+        "rest: angle steady within 0.1° over 0.05 s and rms translational speed < 0.005 m/s"
+    ));
+    let steady_with = |key_value: &str| {
+        set(
+            REPOSE_QUICK_TOML,
+            "criteria",
+            "rest_rms_speed_m_s",
+            &format!("0.005\nrest_measure = \"steady_angle\"\n{key_value}"),
+        )
+    };
+    // A window shorter than one check interval (0.005 s) or longer than the rest phase (0.5 s).
+    assert_error(
+        repose_err(&steady_with("rest_window_s = 0.001")),
+        &["rest_window_s", "0.001"],
+    );
+    assert_error(
+        repose_err(&steady_with("rest_window_s = 0.6")),
+        &["rest_window_s", "0.6"],
+    );
+    assert_error(
+        repose_err(&steady_with("rest_angle_tolerance_deg = -0.1")),
+        &["rest_angle_tolerance_deg", "-0.1"],
+    );
     // Absent: translational and rotational energy, as every run before session 13.
     let quick = ReposeExperiment::from_toml_str(REPOSE_QUICK_TOML, "t").unwrap();
     assert_eq!(quick.preset.rest_measure, RestMeasure::KineticEnergy);

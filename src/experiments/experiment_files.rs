@@ -274,7 +274,7 @@ struct CriteriaSection {
     /// `kinetic_energy` (default), `translational`, `fastest_grain` or `steady_angle`.
     #[serde(default)]
     rest_measure: RestMeasure,
-    /// `steady_angle`: largest change of the mean angle over the window (degrees; default 0.1).
+    /// `steady_angle`: largest change of each sector's angle over the window (degrees; default 0.1).
     #[serde(default = "default_rest_angle_tolerance_deg")]
     rest_angle_tolerance_deg: f64,
     /// `steady_angle`: the window (s; default 0.05).
@@ -541,8 +541,8 @@ impl ReposeExperiment {
         };
         let rest = match p.rest_measure {
             RestMeasure::SteadyAngle => format!(
-                "rest: angle steady within {}° over {} s",
-                p.rest_angle_tolerance_deg, p.rest_window_s
+                "rest: angle steady within {}° over {} s and rms translational speed < {} m/s",
+                p.rest_angle_tolerance_deg, p.rest_window_s, p.rest_rms_speed_m_s
             ),
             m => format!("rest ({m:?}) < {} m/s", p.rest_rms_speed_m_s),
         };
