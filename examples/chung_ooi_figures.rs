@@ -9,8 +9,8 @@ mod chung_ooi;
 
 use chung_ooi::*;
 use nalgebra::Vector3;
-use sandfish::plot::svg::{LinePlot, Series, SeriesStyle};
-use sandfish::report::write_atomically;
+use sandfish::engine::io::write_atomically;
+use sandfish::study::plot::svg::{LinePlot, Series, SeriesStyle};
 use std::fmt::Write as _;
 use std::path::Path;
 

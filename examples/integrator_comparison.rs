@@ -11,10 +11,10 @@ mod plane;
 
 use chung_ooi::*;
 use nalgebra::Vector3;
-use sandfish::contact::CohesionModel;
-use sandfish::integrator::Integrator;
-use sandfish::material::InteractionPair;
-use sandfish::timestep::rayleigh_time_step;
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::integrator::Integrator;
+use sandfish::engine::material::InteractionPair;
+use sandfish::engine::timestep::rayleigh_time_step;
 
 /// Relative errors of the sliding test: (t_roll, v at the crossing); lever-arm exact references.
 fn sliding(integrator: Integrator) -> (f64, f64) {

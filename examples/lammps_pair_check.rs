@@ -8,11 +8,13 @@
 //! `time_s,overlap_m,normal_force_n` (repulsive positive).
 
 use nalgebra::Vector3;
-use sandfish::bench::table9_soil;
-use sandfish::contact::{CohesionModel, ContactGeometry, ContactHistory, ContactParams, evaluate};
-use sandfish::material::InteractionPair;
-use sandfish::particles::SphereSpec;
-use sandfish::world::WorldBuilder;
+use sandfish::engine::bench::table9_soil;
+use sandfish::engine::contact::{
+    CohesionModel, ContactGeometry, ContactHistory, ContactParams, evaluate,
+};
+use sandfish::engine::material::InteractionPair;
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::world::WorldBuilder;
 
 const RADIUS_M: f64 = 0.001;
 const DT_S: f64 = 1.709e-7;

@@ -61,7 +61,7 @@ const CLOSED_STDOUT_STATUS: i32 = 141;
 /// `sandfish … | head` closes stdout while sandfish still prints; Rust ignores SIGPIPE, so the
 /// next `println!` panics ("failed printing to stdout: Broken pipe"). End quietly instead, as
 /// Unix tools do; every other panic keeps the default report. Output files are written
-/// atomically (`report::write_atomically`), so a file stopped here is absent, never partial.
+/// atomically (`engine::io::write_atomically`), so a file stopped here is absent, never partial.
 fn exit_quietly_on_closed_stdout() {
     let default_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -102,7 +102,7 @@ fn main() -> ExitCode {
 }
 
 fn run_reproduce(out: &std::path::Path) -> Result<()> {
-    let sections = sandfish::report::reproduce::reproduce(out)?;
+    let sections = sandfish::study::report::reproduce::reproduce(out)?;
     for section in &sections {
         println!("## {}\n\n{}\n", section.title, section.markdown.trim_end());
     }

@@ -5,8 +5,8 @@
 mod common;
 
 use common::{glass, run_impact, two_spheres};
-use sandfish::integrator::Integrator;
-use sandfish::material::effective_young_modulus;
+use sandfish::engine::integrator::Integrator;
+use sandfish::engine::material::effective_young_modulus;
 
 const R: f64 = 0.01;
 const V: f64 = 20.0; // relative approach speed, ±10 m/s each

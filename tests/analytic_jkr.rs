@@ -3,17 +3,17 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use sandfish::contact::hertz::hertz_normal_force;
-use sandfish::contact::jkr::{
+use sandfish::engine::contact::hertz::hertz_normal_force;
+use sandfish::engine::contact::jkr::{
     jkr_contact_radius, jkr_critical_gap, jkr_edem_critical_contact_radius,
     jkr_edem_critical_overlap, jkr_force, jkr_overlap, jkr_pulloff_force, jkr_separation_overlap,
     jkr_zero_load_contact_radius,
 };
-use sandfish::contact::{
+use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, JkrFrictionLoad,
     contact_persists, contact_range, evaluate,
 };
-use sandfish::material::{InteractionPair, Material};
+use sandfish::engine::material::{InteractionPair, Material};
 
 const PI: f64 = std::f64::consts::PI;
 /// Table 9 surface energy (J/m²).
@@ -267,7 +267,7 @@ fn inversion_residual_over_the_whole_range() {
         );
     }
     // Far in the Hertz limit (δ̂ = 1e40, where δ̂³ would overflow) the root is δ̂^{1/4} = 1e10.
-    assert!((sandfish::contact::jkr::jkr_stable_root(1e40) / 1e10 - 1.0).abs() < 1e-15);
+    assert!((sandfish::engine::contact::jkr::jkr_stable_root(1e40) / 1e10 - 1.0).abs() < 1e-15);
     // A vanishing γ (a_u³ subnormal) falls back to Hertz bit for bit, never NaN.
     let faint = params(CohesionModel::JkrEdem, 1e-300);
     let (mut h1, mut h2) = (ContactHistory::default(), ContactHistory::default());
@@ -348,7 +348,7 @@ fn hysteretic_jump_on_touching_and_break_at_five_ninths() {
 /// steps per Hertz contact duration. Returns the separation speed, or `None` if the pair is
 /// still bonded after 20 contact durations.
 fn hysteretic_rebound(p: &ContactParams, v_in: f64, steps_per_tc: f64) -> Option<f64> {
-    let dt = sandfish::timestep::hertz_contact_duration(p, v_in) / steps_per_tc;
+    let dt = sandfish::engine::timestep::hertz_contact_duration(p, v_in) / steps_per_tc;
     let mut h = ContactHistory::default();
     let force = |overlap: f64, rate: f64, h: &mut ContactHistory| {
         let mut g = geometry(overlap);
@@ -374,7 +374,9 @@ fn hysteretic_rebound(p: &ContactParams, v_in: f64, steps_per_tc: f64) -> Option
 
 #[test]
 fn hysteretic_sticking_boundary_matches_the_loop_energy() {
-    use sandfish::contact::jkr::{jkr_critical_sticking_velocity, jkr_hysteretic_loop_energy};
+    use sandfish::engine::contact::jkr::{
+        jkr_critical_sticking_velocity, jkr_hysteretic_loop_energy,
+    };
     // Elastic (e = 1) so the only loss is the JKR loop.
     let m = soil().density_kg_m3 * 4.0 / 3.0 * PI * RADIUS.powi(3);
     let pair = InteractionPair::new(1.0, 0.0, 0.0, GAMMA, CohesionModel::JkrHysteretic).unwrap();

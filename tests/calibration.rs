@@ -3,24 +3,24 @@
 //! paper: each test pins what the paper's data give; where that differs from the paper's printed
 //! number the difference is documented in `docs/paper-discrepancies.md` (## Calibration statistics).
 
-use sandfish::calibration::anova::{f_upper_tail, model_anova, pure_error};
-use sandfish::calibration::box_behnken::{
+use sandfish::study::calibration::anova::{f_upper_tail, model_anova, pure_error};
+use sandfish::study::calibration::box_behnken::{
     FactorRange, box_behnken_design, check_box_behnken, to_actual_units, to_coded_units,
 };
-use sandfish::calibration::inverse::{
+use sandfish::study::calibration::inverse::{
     InverseSearch, TargetDesirability, evaluate_setting, inverse_solutions,
 };
-use sandfish::calibration::paper_chain as chain;
-use sandfish::calibration::plackett_burman::{
+use sandfish::study::calibration::paper_chain as chain;
+use sandfish::study::calibration::plackett_burman::{
     PB12_GENERATOR, analyze_screening, check_two_level_design, cyclic_shift_of,
     plackett_burman_design,
 };
-use sandfish::calibration::response_surface::{
+use sandfish::study::calibration::response_surface::{
     ResponseSurface, coded_to_actual, fit_quadratic, least_squares, quadratic_terms,
 };
-use sandfish::calibration::steepest_ascent::{closest_run, relative_error_percent};
-use sandfish::calibration::text;
-use sandfish::paper::calibration_tables as tables;
+use sandfish::study::calibration::steepest_ascent::{closest_run, relative_error_percent};
+use sandfish::study::calibration::text;
+use sandfish::study::paper::calibration_tables as tables;
 
 // ---------------------------------------------------------------- synthetic known answers
 
@@ -488,7 +488,7 @@ fn table9_setting_on_eq5_and_on_the_refit() {
 
 #[test]
 fn rsm_csv_reader_accepts_table8_and_rejects_bad_files() {
-    use sandfish::calibration::rsm_file::{parse_design_csv, rsm_fit_report};
+    use sandfish::study::calibration::rsm_file::{parse_design_csv, rsm_fit_report};
     let text = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("paper_data/table8_box_behnken.csv"),
     )
@@ -514,7 +514,7 @@ fn rsm_csv_reader_accepts_table8_and_rejects_bad_files() {
 
 #[test]
 fn report_section_builds_with_its_csv_files() {
-    let s = sandfish::report::calibration_section::section().unwrap();
+    let s = sandfish::study::report::calibration_section::section().unwrap();
     let names: Vec<&str> = s.files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
@@ -538,7 +538,7 @@ fn report_section_builds_with_its_csv_files() {
 
 #[test]
 fn steepest_ascent_steps_along_effect_signs_and_clamps() {
-    use sandfish::calibration::steepest_ascent::{PathFactor, steepest_ascent_path};
+    use sandfish::study::calibration::steepest_ascent::{PathFactor, steepest_ascent_path};
     let factors = [
         PathFactor {
             start: 1.0,

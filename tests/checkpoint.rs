@@ -2,10 +2,11 @@
 //! and a corrupt, truncated or mismatched checkpoint is refused with a clear error
 //! (docs/running-long-simulations.md).
 
-use sandfish::record::checkpoint::{self, FORMAT_VERSION, RunProgress, fnv1a_64};
-use sandfish::scenario::Scenario;
-use sandfish::scenario::runner::{CHECKPOINT_FILE, RunOptions, SERIES_FILE, run_scenario};
-use sandfish::world::World;
+use sandfish::engine::record::checkpoint::{self, FORMAT_VERSION, RunProgress};
+use sandfish::engine::record::hash::fnv1a_64;
+use sandfish::engine::scenario::Scenario;
+use sandfish::engine::scenario::runner::{CHECKPOINT_FILE, RunOptions, SERIES_FILE, run_scenario};
+use sandfish::engine::world::World;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
@@ -465,8 +466,11 @@ fn removing_particles_keeps_the_other_contacts_exactly() {
     world.run(10).unwrap();
     // Ids are never reused: the next particle gets the number of particles ever added.
     let n_ever = scenario.spheres().len() as u32;
-    let spec =
-        sandfish::particles::SphereSpec::at_rest(nalgebra::Vector3::new(0.0, 0.0, 0.02), 0.0008, 0);
+    let spec = sandfish::engine::particles::SphereSpec::at_rest(
+        nalgebra::Vector3::new(0.0, 0.0, 0.02),
+        0.0008,
+        0,
+    );
     assert_eq!(world.add_sphere(&spec).unwrap(), n_ever);
     world.run(10).unwrap();
 }

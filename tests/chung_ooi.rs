@@ -263,7 +263,7 @@ fn test4_oblique_below_gross_sliding_shows_mindlin_compliance() {
 /// (docs/verification.md): the tangential oscillation completes most of a period in the contact.
 #[test]
 fn test4_no_slip_limit_matches_independent_integration() {
-    use sandfish::material::{effective_shear_modulus, effective_young_modulus};
+    use sandfish::engine::material::{effective_shear_modulus, effective_young_modulus};
     let theta = 2f64.to_radians();
     let mat = al_oxide();
     let hertz = hertz_sphere_plane(&mat, R4, SPEED);

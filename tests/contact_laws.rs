@@ -4,20 +4,22 @@
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use sandfish::SandfishError;
-use sandfish::contact::hertz::{
+use sandfish::engine::contact::hertz::{
     damping_beta, damping_coefficient, hertz_normal_force, hertz_normal_stiffness,
 };
-use sandfish::contact::mindlin::{mindlin_tangential_update, rotate_onto_tangent_plane};
-use sandfish::contact::rolling::{predicted_spin, rolling_capacity, rolling_resistance_torque};
-use sandfish::contact::{
+use sandfish::engine::contact::mindlin::{mindlin_tangential_update, rotate_onto_tangent_plane};
+use sandfish::engine::contact::rolling::{
+    predicted_spin, rolling_capacity, rolling_resistance_torque,
+};
+use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, contact_persists, contact_range,
     evaluate,
 };
-use sandfish::material::{
+use sandfish::engine::material::{
     InteractionPair, Material, effective_mass, effective_radius, effective_shear_modulus,
     effective_young_modulus,
 };
-use sandfish::timestep::{
+use sandfish::engine::timestep::{
     check_time_step, hertz_contact_duration, hertz_max_overlap, rayleigh_time_step,
     stable_time_step,
 };

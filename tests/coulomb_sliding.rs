@@ -14,10 +14,10 @@ mod plane;
 
 use nalgebra::Vector3;
 use plane::{G, glass, sphere_on_plane, state, static_overlap, tilt};
-use sandfish::contact::CohesionModel;
-use sandfish::contact::mindlin::mindlin_tangential_stiffness;
-use sandfish::material::{InteractionPair, effective_shear_modulus};
-use sandfish::timestep::rayleigh_time_step;
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
+use sandfish::engine::material::{InteractionPair, effective_shear_modulus};
+use sandfish::engine::timestep::rayleigh_time_step;
 
 const R: f64 = 0.005;
 const MU: f64 = 0.3;
@@ -56,7 +56,7 @@ fn sliding_sphere_starts_rolling_at_five_sevenths() {
     let v_star = v0 * k / (1.0 + k);
 
     // Slip velocity of the contact point: u = v_x − ℓ ω_y (branch −ℓ ẑ).
-    let slip = |w: &sandfish::world::World| {
+    let slip = |w: &sandfish::engine::world::World| {
         let (_, v, om) = state(w);
         v.x - lever * om.y
     };
@@ -89,7 +89,7 @@ fn sliding_sphere_starts_rolling_at_five_sevenths() {
     // early and the last of the slip relaxes visco-elastically on the time scale
     // τ = c_t/S_t = 2√(5/6)|β|√(m/S_t) (2.0e-5 s here). So |t − t*| ≤ τ + 2 dt (interpolation
     // within a step, half-step velocity lag); measured: +2.0e-6 s (3 steps, 0.1 τ).
-    let beta = sandfish::contact::hertz::damping_beta(E);
+    let beta = sandfish::engine::contact::hertz::damping_beta(E);
     let tau = 2.0 * (5.0f64 / 6.0).sqrt() * beta.abs() * (mass / s_t).sqrt();
     assert!((t_roll - t_star).abs() < tau + 2.0 * dt, "t_roll {t_roll}");
     // The centre decelerates at μg until then, so v at the crossing is within μg(τ + 2 dt).

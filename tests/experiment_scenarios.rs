@@ -1,4 +1,4 @@
-//! Experiment scenario files (validation/scenarios/experiments/, docs/scenario-format.md,
+//! Experiment scenario files (src/study/presets/, docs/scenario-format.md,
 //! "Experiment files"): the built-in repose and tools presets are the parse of the embedded
 //! files, the embedded text is the file on disk, the conversion from Rust constructors kept
 //! every value, bad values are errors naming the TOML path and the value, and mutated files
@@ -8,18 +8,18 @@
 mod mutation;
 
 use proptest::prelude::*;
-use sandfish::contact::JkrFrictionLoad;
-use sandfish::contact::rolling::RollingResistance;
-use sandfish::contact::twisting::TwistingResistance;
-use sandfish::experiments::experiment_files::{
+use sandfish::engine::contact::JkrFrictionLoad;
+use sandfish::engine::contact::rolling::RollingResistance;
+use sandfish::engine::contact::twisting::TwistingResistance;
+use sandfish::study::experiments::experiment_files::{
     EMBEDDED_EXPERIMENT_FILES, ExperimentKind, REPOSE_QUICK_TOML, ReposeExperiment,
     TOOLS_QUICK_TOML, experiment_kind,
 };
-use sandfish::experiments::presets::ToolPreset;
-use sandfish::experiments::repose::{
+use sandfish::study::experiments::presets::ToolPreset;
+use sandfish::study::experiments::repose::{
     ReposeFactors, ReposeJkr, ReposePreset, RestMeasure, TimeStepRule,
 };
-use sandfish::experiments::soil_bin::SoilBinSpec;
+use sandfish::study::experiments::soil_bin::SoilBinSpec;
 use std::path::Path;
 
 fn root() -> &'static Path {
@@ -70,14 +70,14 @@ fn every_embedded_file_is_the_file_on_disk_and_parses_to_the_same_preset() {
 
 #[test]
 fn every_file_in_the_experiments_folder_is_embedded() {
-    let dir = root().join("validation/scenarios/experiments");
+    let dir = root().join("src/study/presets");
     let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .map(|p| {
             format!(
-                "validation/scenarios/experiments/{}",
+                "src/study/presets/{}",
                 p.file_name().unwrap().to_string_lossy()
             )
         })
@@ -663,8 +663,8 @@ fn sandfish(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn cli_checks_experiment_files_and_run_names_the_command() {
-    let repose = root().join("validation/scenarios/experiments/repose_quick.toml");
-    let tools = root().join("validation/scenarios/experiments/tools_quick.toml");
+    let repose = root().join("src/study/presets/repose_quick.toml");
+    let tools = root().join("src/study/presets/tools_quick.toml");
     let out = sandfish(&["check", repose.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{stdout}");

@@ -11,14 +11,14 @@
 //!    v_out = √(v² − v_s²) (energy balance).
 
 use nalgebra::Vector3;
-use sandfish::contact::CohesionModel;
-use sandfish::contact::jkr::{
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::jkr::{
     jkr_critical_sticking_velocity, jkr_edem_critical_overlap, jkr_force,
     jkr_hysteretic_loop_energy, jkr_overlap, jkr_pulloff_force, jkr_separation_overlap,
 };
-use sandfish::material::{InteractionPair, Material, effective_young_modulus};
-use sandfish::particles::SphereSpec;
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::world::{World, WorldBuilder};
 
 /// Table 9 soil (G 20 MPa, ν 0.4, ρ 2100 kg/m³), R = 1 mm, γ = 4 J/m² (the paper's values).
 const R: f64 = 0.001;

@@ -5,14 +5,14 @@
 //! wall type, so any difference in the force history comes from the wall geometry alone.
 
 use nalgebra::{Unit, Vector3};
-use sandfish::contact::{self, CohesionModel, ContactForce, ContactHistory, ContactParams};
-use sandfish::geometry::motion::{Motion, MovingMesh};
-use sandfish::geometry::shapes::bin::{BinParams, bin};
-use sandfish::geometry::sphere_triangle::sphere_wall_geometry;
-use sandfish::geometry::{
+use sandfish::engine::contact::{self, CohesionModel, ContactForce, ContactHistory, ContactParams};
+use sandfish::engine::geometry::motion::{Motion, MovingMesh};
+use sandfish::engine::geometry::shapes::bin::{BinParams, bin};
+use sandfish::engine::geometry::sphere_triangle::sphere_wall_geometry;
+use sandfish::engine::geometry::{
     MeshContact, MeshContactScratch, MeshHistory, SphereState, TriangleMesh, sphere_mesh_contacts,
 };
-use sandfish::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
 
 const RADIUS: f64 = 1.5e-3;
 const DT: f64 = 5e-6; // ≈ 10 % of the Rayleigh time 5.1e-5 s of a 1.5 mm soil particle
@@ -577,12 +577,12 @@ fn tangential_history_carries_over_a_convex_edge() {
 // The same checks through `World`: mesh walls are `WallShape::Mesh`, integrated with everything
 // else (particle–particle contacts, JKR, rolling friction, wall motion, wall loads).
 
-use sandfish::geometry::recording::{
+use sandfish::engine::geometry::recording::{
     CsvStream, TRIANGLE_STRESS_HEADER, TriangleStress, WallLoad, WallLoadSeries, WallRecorder,
 };
-use sandfish::particles::SphereSpec;
-use sandfish::walls::{Wall, WallMotion, WallShape};
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::walls::{Wall, WallMotion, WallShape};
+use sandfish::engine::world::{World, WorldBuilder};
 
 /// A small heap of 12 spheres (0.5–1.5 mm) falling onto a floor with friction, rolling friction
 /// and JKR (Table 9 particle–particle and particle–steel pairs).
@@ -923,8 +923,8 @@ fn world_deformation_velocity_enters_the_contact() {
 
 #[test]
 fn world_swinging_sandfish_cheek_kicks_a_grain() {
-    use sandfish::geometry::motion::TravellingWave;
-    use sandfish::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
+    use sandfish::engine::geometry::motion::TravellingWave;
+    use sandfish::engine::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
     // Eq. (1) at x₀ = −λ, t = 0: the right cheek moves towards +y at A k v = 0.47 m/s; there
     // the centreline slope is A k = 1.57, so the cheek's normal is n ∝ (−1.57, 1, 0) and it
     // approaches a grain placed 1 µm off it along n at v_n = 0.47 n_y. The grain leaves along n
@@ -987,12 +987,12 @@ fn world_swinging_sandfish_cheek_kicks_a_grain() {
 
 #[test]
 fn scenario_mesh_walls_from_toml_including_an_stl_file() {
-    use sandfish::geometry::stl::{StlFormat, write_stl};
-    use sandfish::geometry::wall_spec::MeshWallSpec;
+    use sandfish::engine::geometry::stl::{StlFormat, write_stl};
+    use sandfish::engine::geometry::wall_spec::MeshWallSpec;
     let dir = std::env::temp_dir().join(format!("sandfish_wall_spec_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // A CAD-like export in mm of a 30° wedge, imported back as a wall.
-    let wedge30 = sandfish::geometry::shapes::NamedShape::Wedge { alpha_deg: 30.0 }
+    let wedge30 = sandfish::engine::geometry::shapes::NamedShape::Wedge { alpha_deg: 30.0 }
         .generate()
         .unwrap();
     write_stl(&dir.join("wedge30.stl"), &wedge30, StlFormat::Binary, 1e-3).unwrap();

@@ -2,9 +2,9 @@
 //! paper's text. Equalities are exact: the CSV holds the printed decimal strings, and `f64`
 //! parsing of the same string is exact to the nearest double on both sides.
 
-use sandfish::paper::calibration_tables::*;
-use sandfish::paper::soil_tables::*;
-use sandfish::paper::tool_tables::*;
+use sandfish::study::paper::calibration_tables::*;
+use sandfish::study::paper::soil_tables::*;
+use sandfish::study::paper::tool_tables::*;
 
 #[test]
 fn soil_tables_load_with_printed_values() {

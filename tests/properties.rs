@@ -7,12 +7,12 @@ mod common;
 use common::{soil, steel};
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
-use sandfish::contact::CohesionModel;
-use sandfish::material::{InteractionPair, Material};
-use sandfish::particles::SphereSpec;
-use sandfish::rng::SplitMix64;
-use sandfish::walls::{Wall, WallShape};
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::material::{InteractionPair, Material};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::rng::SplitMix64;
+use sandfish::engine::walls::{Wall, WallShape};
+use sandfish::engine::world::{World, WorldBuilder};
 
 /// Table 9 particle–particle properties with surface energy `gamma` (J/m²).
 fn soil_pair(gamma: f64, cohesion: CohesionModel) -> InteractionPair {
@@ -179,7 +179,7 @@ proptest! {
         // A tenth of the smallest Rayleigh step, as the paper does.
         let r_min = a.3.min(b.3);
         let material = Material::new(shear_modulus, poisson, density).unwrap();
-        builder.time_step(0.1 * sandfish::timestep::rayleigh_time_step(r_min, &material));
+        builder.time_step(0.1 * sandfish::engine::timestep::rayleigh_time_step(r_min, &material));
         let Ok(mut world) = builder.build() else {
             // The only refusal is the stability bound, which must name the time step.
             return Ok(());

@@ -1,7 +1,7 @@
 //! `sandfish repose-angle` end to end: a synthetic 53° cone written as a pile file is measured
 //! by the binary, and bad files give an error naming the file and the line.
 
-use sandfish::analysis::repose_angle::{pile_csv, synthetic_cone_pile};
+use sandfish::study::analysis::repose_angle::{pile_csv, synthetic_cone_pile};
 use std::path::PathBuf;
 use std::process::Command;
 

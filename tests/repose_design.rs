@@ -3,12 +3,12 @@
 //! modulus, stored in Pa in `paper_data/`, as MPa: the PB runs were simulated at G × 10⁶, a time
 //! step 1000× shorter, and never finished; this test fails on that.)
 
-use sandfish::experiments::repose::{ReposeFactors, ReposePreset};
-use sandfish::experiments::repose_design::{
+use sandfish::study::experiments::repose::{ReposeFactors, ReposePreset};
+use sandfish::study::experiments::repose_design::{
     CalibrateConfig, FrictionReading, MAX_SEEDS, ReplicatePackings, RunnerOptions, SeedSubset,
     calibrate, design_tasks, paper_design, table9_run,
 };
-use sandfish::paper::calibration_tables::table4_factor_levels;
+use sandfish::study::paper::calibration_tables::table4_factor_levels;
 
 #[test]
 fn every_design_run_lies_inside_table4_in_si_units() {
@@ -48,8 +48,8 @@ fn table5_run1_is_read_in_si() {
 
 #[test]
 fn a_results_folder_refuses_runs_from_other_inputs() {
-    use sandfish::experiments::repose::ReposePreset;
-    use sandfish::experiments::repose_design::{RunnerOptions, run_design};
+    use sandfish::study::experiments::repose::ReposePreset;
+    use sandfish::study::experiments::repose_design::{RunnerOptions, run_design};
     let dir = std::env::temp_dir().join(format!("sandfish_inputs_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let options = RunnerOptions {
@@ -113,7 +113,7 @@ fn table8_centre_points_are_five_identical_inputs() {
     assert_eq!(centre, ["bbd02", "bbd12", "bbd16", "bbd20", "bbd29"]);
 }
 
-fn design_run(id: &str) -> sandfish::experiments::repose_design::DesignRun {
+fn design_run(id: &str) -> sandfish::study::experiments::repose_design::DesignRun {
     paper_design()
         .unwrap()
         .into_iter()
@@ -275,9 +275,9 @@ fn friction_readings_exchange_the_named_columns_only() {
 /// closest to 53°, eq. (5) as refitted from Table 8, and a 53° setting inside the cube.
 #[test]
 fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
-    use sandfish::calibration::paper_chain;
-    use sandfish::experiments::repose_design::RunSummary;
-    use sandfish::experiments::repose_recalibration::recalibrate;
+    use sandfish::study::calibration::paper_chain;
+    use sandfish::study::experiments::repose_design::RunSummary;
+    use sandfish::study::experiments::repose_recalibration::recalibrate;
     // Each run at its own packing seed, as EDEM's random fills were.
     let summaries: Vec<RunSummary> = paper_design()
         .unwrap()

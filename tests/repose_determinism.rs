@@ -5,8 +5,8 @@
 //! The runs are a small version of the quick scale (a 30 mm tube filled 30 mm high at solid
 //! fraction 0.32, ≈ 120 spheres, 0.1 s of rest at most), so the file takes seconds.
 
-use sandfish::experiments::repose::{ReposePreset, ReposeRun, run_repose};
-use sandfish::experiments::repose_design::{
+use sandfish::study::experiments::repose::{ReposePreset, ReposeRun, run_repose};
+use sandfish::study::experiments::repose_design::{
     DesignRun, RunRecord, RunnerOptions, paper_design, run_design,
 };
 

@@ -10,8 +10,8 @@
 //! realization of the same pile — statistically another packing seed. So each tolerance is
 //! three pooled seed-to-seed standard deviations, computed below from the pinned seeds.
 
-use sandfish::experiments::repose::ReposePreset;
-use sandfish::experiments::repose_design::{RunRecord, paper_design, run_one, table9_run};
+use sandfish::study::experiments::repose::ReposePreset;
+use sandfish::study::experiments::repose_design::{RunRecord, paper_design, run_one, table9_run};
 
 /// What seeds 1, 2, 3 of a run gave at quick scale.
 #[derive(Clone, Copy)]

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{run_impact, soil, sphere_on_plane, steel, two_spheres};
-use sandfish::integrator::Integrator;
+use sandfish::engine::integrator::Integrator;
 
 const R: f64 = 0.001;
 const V: f64 = 1.0;

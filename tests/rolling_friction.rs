@@ -21,21 +21,21 @@ mod plane;
 
 use nalgebra::Vector3;
 use plane::{G, RestingSphere, glass, resting_sphere, sphere_on_plane, state, tilt};
-use sandfish::contact::hertz::{damping_beta, damping_coefficient};
-use sandfish::contact::mindlin::mindlin_tangential_stiffness;
-use sandfish::contact::rolling::{
+use sandfish::engine::contact::hertz::{damping_beta, damping_coefficient};
+use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
+use sandfish::engine::contact::rolling::{
     RollingResistance, elastic_plastic_rolling_torque, explicit_rolling_torque,
     liggghts_epsd2_rolling_torque, relative_spin_rolling_torque, rvd_rolling_torque,
 };
-use sandfish::contact::{CohesionModel, ContactParams};
-use sandfish::material::{InteractionPair, effective_shear_modulus};
-use sandfish::particles::SphereSpec;
-use sandfish::timestep::{
+use sandfish::engine::contact::{CohesionModel, ContactParams};
+use sandfish::engine::material::{InteractionPair, effective_shear_modulus};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::timestep::{
     rayleigh_time_step, rolling_spring_frequency_factor, stable_time_step, stable_time_step_for,
 };
-use sandfish::walls::{Wall, WallShape};
-use sandfish::world::World;
-use sandfish::world::WorldBuilder;
+use sandfish::engine::walls::{Wall, WallShape};
+use sandfish::engine::world::World;
+use sandfish::engine::world::WorldBuilder;
 
 const R: f64 = 0.005;
 const MU_S: f64 = 0.5;
@@ -389,8 +389,8 @@ fn relative_spin_variant_leaves_a_rigidly_turning_pair_alone_where_edem_s_form_b
     // EDEM's form: the spin falls by μ_r N ℓ dt / I (velocity Verlet: one full step of torque),
     // N the Hertz force at the overlap δ, ℓ = R − δ/2.
     let mat = glass();
-    let e_star = sandfish::material::effective_young_modulus(&mat, &mat);
-    let n = sandfish::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
+    let e_star = sandfish::engine::material::effective_young_modulus(&mat, &mat);
+    let n = sandfish::engine::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
     let mass = mat.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
     let expected = MU_R * n * (R - 0.5 * delta) * dt() / (0.4 * mass * R * R);
     println!(
@@ -449,8 +449,8 @@ fn rvd_variant_brakes_a_rigidly_turning_pair_with_the_arm_r_star() {
     let mut world = rigidly_turning_pair(RollingResistance::Rvd, spin, delta);
     world.step().unwrap();
     let mat = glass();
-    let e_star = sandfish::material::effective_young_modulus(&mat, &mat);
-    let n = sandfish::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
+    let e_star = sandfish::engine::material::effective_young_modulus(&mat, &mat);
+    let n = sandfish::engine::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
     let mass = mat.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
     let expected = MU_R * n * (0.5 * R) * dt() / (0.4 * mass * R * R);
     let p = world.particles();
@@ -498,8 +498,8 @@ fn rvd_variant_leaves_meshed_gears_alone_where_the_relative_spin_form_brakes_the
         drops.push(spin - w.y);
     }
     let mat = glass();
-    let e_star = sandfish::material::effective_young_modulus(&mat, &mat);
-    let n = sandfish::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
+    let e_star = sandfish::engine::material::effective_young_modulus(&mat, &mat);
+    let n = sandfish::engine::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
     let mass = mat.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
     let braking = MU_R * n * (0.5 * R) * dt() / (0.4 * mass * R * R);
     println!(
@@ -665,8 +665,8 @@ fn rvd_spring_brakes_a_rigidly_turning_pair_as_the_rvd_once_wound_up_and_the_rel
     // epsd2 spring never winds up.
     let (spin, delta) = (10.0, 1e-6);
     let mat = glass();
-    let e_star = sandfish::material::effective_young_modulus(&mat, &mat);
-    let n = sandfish::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
+    let e_star = sandfish::engine::material::effective_young_modulus(&mat, &mat);
+    let n = sandfish::engine::contact::hertz::hertz_normal_force(e_star, 0.5 * R, delta);
     let s_t = mindlin_tangential_stiffness(
         effective_shear_modulus(&mat, &mat),
         (0.5 * R * delta).sqrt(),

@@ -7,10 +7,10 @@
 mod mutation;
 
 use proptest::prelude::*;
-use sandfish::contact::rolling::RollingResistance;
-use sandfish::contact::twisting::TwistingResistance;
-use sandfish::scenario::Scenario;
-use sandfish::scenario::runner::{RunOptions, run_scenario};
+use sandfish::engine::contact::rolling::RollingResistance;
+use sandfish::engine::contact::twisting::TwistingResistance;
+use sandfish::engine::scenario::Scenario;
+use sandfish::engine::scenario::runner::{RunOptions, run_scenario};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
@@ -467,7 +467,10 @@ fn run_dir(name: &str) -> PathBuf {
     d
 }
 
-fn run_to_end(text: &str, name: &str) -> sandfish::Result<sandfish::scenario::runner::RunOutcome> {
+fn run_to_end(
+    text: &str,
+    name: &str,
+) -> sandfish::Result<sandfish::engine::scenario::runner::RunOutcome> {
     let s = Scenario::from_toml_str(text).unwrap();
     let dir = run_dir(name);
     let options = RunOptions {

@@ -1,16 +1,18 @@
 //! Generated tools: dimension checks against their constructions (docs/geometry.md, "Shapes").
 
 use nalgebra::Vector3;
-use sandfish::geometry::motion::{Motion, MovingMesh, TravellingWave};
-use sandfish::geometry::shapes::bin::{BinParams, bin};
-use sandfish::geometry::shapes::cylinder::{CylinderParams, cylinder};
-use sandfish::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
-use sandfish::geometry::shapes::serrated::{
+use sandfish::engine::geometry::motion::{Motion, MovingMesh, TravellingWave};
+use sandfish::engine::geometry::shapes::bin::{BinParams, bin};
+use sandfish::engine::geometry::shapes::cylinder::{CylinderParams, cylinder};
+use sandfish::engine::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
+use sandfish::engine::geometry::shapes::serrated::{
     Arrangement, Density, SerratedWedgeParams, TailHeight, figure11_variants, serrated_wedge,
 };
-use sandfish::geometry::shapes::wedge::{FaceFrame, WedgeFace, WedgeParams, area_facing, wedge};
-use sandfish::geometry::stl::{parse_stl, stl_ascii_string};
-use sandfish::geometry::{
+use sandfish::engine::geometry::shapes::wedge::{
+    FaceFrame, WedgeFace, WedgeParams, area_facing, wedge,
+};
+use sandfish::engine::geometry::stl::{parse_stl, stl_ascii_string};
+use sandfish::engine::geometry::{
     MeshContactScratch, SphereState, TriangleGrid, TriangleMesh, WallVelocity, sphere_mesh_contacts,
 };
 use std::f64::consts::PI;
@@ -404,7 +406,7 @@ fn grid_search_finds_exactly_the_brute_force_contacts() {
 
 #[test]
 fn named_shapes_parse_and_refuse_unknown_names() {
-    use sandfish::geometry::shapes::NamedShape;
+    use sandfish::engine::geometry::shapes::NamedShape;
     assert_eq!(
         NamedShape::parse("wedge", Some(30.0), None).unwrap(),
         NamedShape::Wedge { alpha_deg: 30.0 }

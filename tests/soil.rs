@@ -1,8 +1,8 @@
 //! Eqs (3) and (4) and the texture calculators against Tables 1–3 and Figure 5c (docs/soil.md).
 
 use sandfish::SandfishError;
-use sandfish::paper::soil_tables::*;
-use sandfish::theory::soil::*;
+use sandfish::study::paper::soil_tables::*;
+use sandfish::study::theory::soil::*;
 
 /// The paper prints ω0 and ρ rounded to 0.01 % and 1 kg/m³; a value that follows from the printed
 /// masses lies within half a unit of the last printed digit (plus f64 round-off, ~1e-12 here).
@@ -212,7 +212,7 @@ fn dem_size_distribution_maps_table3_to_three_spheres() {
 
 #[test]
 fn report_section_recomputes_tables_1_to_3_and_the_wedge_table() {
-    let section = sandfish::report::soil_section::section().unwrap();
+    let section = sandfish::study::report::soil_section::section().unwrap();
     assert_eq!(section.title, "Soil tests and wedge theory");
     let names: Vec<&str> = section.files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(

@@ -6,10 +6,10 @@ mod common;
 
 use common::{glass, pair, run_impact, soil, sphere_on_plane, steel, two_spheres};
 use nalgebra::Vector3;
-use sandfish::integrator::Integrator;
-use sandfish::particles::SphereSpec;
-use sandfish::walls::{Wall, WallShape};
-use sandfish::world::WorldBuilder;
+use sandfish::engine::integrator::Integrator;
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::walls::{Wall, WallShape};
+use sandfish::engine::world::WorldBuilder;
 
 /// Head-on impacts (no gravity): both schemes give the same impact, to round-off, because
 /// Euler's velocities are Verlet's half-step velocities and those agree where the force is zero.
@@ -59,7 +59,7 @@ fn impacts_agree_without_body_forces() {
 #[test]
 fn gravity_drop_differs_at_first_order() {
     let r = 0.001;
-    let t_r = sandfish::timestep::rayleigh_time_step(r, &soil());
+    let t_r = sandfish::engine::timestep::rayleigh_time_step(r, &soil());
     let drop = |integrator, dt: f64| {
         let mut b = WorldBuilder::new();
         let s = b.add_material(soil());

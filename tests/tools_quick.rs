@@ -15,9 +15,9 @@
 //!   errors fails. For the drag reductions the band (e.g. b: 1.86 ± 10.4 points) contains both 0
 //!   and the paper's 6.65–10.73 %, so there only the snapshot detects a change.
 
-use sandfish::experiments::experiment_files::MIN_TOOL_SEEDS;
-use sandfish::experiments::presets::ToolPreset;
-use sandfish::experiments::study::{StudyOptions, ToolStudy, run_study};
+use sandfish::study::experiments::experiment_files::MIN_TOOL_SEEDS;
+use sandfish::study::experiments::presets::ToolPreset;
+use sandfish::study::experiments::study::{StudyOptions, ToolStudy, run_study};
 use std::sync::OnceLock;
 
 fn study() -> &'static ToolStudy {
@@ -129,7 +129,7 @@ fn drag_reduction_snapshot() {
 
 /// The swing's seed mean over the completed seeds (at least MIN_TOOL_SEEDS: a mean and a
 /// spread), with the snapshot of its numbers.
-fn swing_mean() -> &'static sandfish::experiments::swing::SwingMean {
+fn swing_mean() -> &'static sandfish::study::experiments::swing::SwingMean {
     let ens = study().swing.as_ref().expect("swing requested");
     // Measured: seed 4 stops on the 30 % guard at step 32 205 (0.41 s), a 6 mm and a 3 mm grain
     // 5–9 mm outside the body's sweep at the body's depth (docs/tools-in-soil.md §7.5); the others

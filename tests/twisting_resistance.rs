@@ -14,14 +14,14 @@ mod plane;
 
 use nalgebra::Vector3;
 use plane::{G, RestingSphere, glass, resting_sphere, sphere_on_plane};
-use sandfish::contact::CohesionModel;
-use sandfish::contact::twisting::{
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::twisting::{
     TwistingContact, TwistingResistance, marshall_twisting_torque, twist_rate,
 };
-use sandfish::material::InteractionPair;
-use sandfish::particles::SphereSpec;
-use sandfish::timestep::rayleigh_time_step;
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::material::InteractionPair;
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::timestep::rayleigh_time_step;
+use sandfish::engine::world::{World, WorldBuilder};
 
 const R: f64 = 0.005;
 const MU_S: f64 = 0.5;

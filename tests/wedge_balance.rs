@@ -2,7 +2,7 @@
 //! closed-form; tolerances are f64 round-off of a few trigonometric evaluations (~1e-15 relative),
 //! taken as 1e-12 (relative to forces of order 1 N), unless stated.
 
-use sandfish::theory::wedge_balance::*;
+use sandfish::study::theory::wedge_balance::*;
 
 const ROUND_OFF: f64 = 1e-12;
 

@@ -43,7 +43,7 @@ pub struct BenchArgs {
 
 /// Run the benchmark and print one markdown row per case.
 pub fn run(args: BenchArgs) -> sandfish::Result<()> {
-    use sandfish::bench::{BenchConfig, run_bench, target_us};
+    use sandfish::engine::bench::{BenchConfig, run_bench, target_us};
     let jkr = match args.jkr.as_str() {
         "off" => vec![false],
         "on" => vec![true],
@@ -61,7 +61,7 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
         use serde::de::IntoDeserializer;
         let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
             args.rolling.as_str().into_deserializer();
-        sandfish::contact::rolling::RollingResistance::deserialize(name).map_err(|_| {
+        sandfish::engine::contact::rolling::RollingResistance::deserialize(name).map_err(|_| {
             sandfish::SandfishError::invalid(
                 "--rolling",
                 &args.rolling,
@@ -75,9 +75,9 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
         use serde::de::IntoDeserializer;
         let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
             args.twisting.as_str().into_deserializer();
-        sandfish::contact::twisting::TwistingResistance::deserialize(name).map_err(|_| {
-            sandfish::SandfishError::invalid("--twisting", &args.twisting, "none or marshall")
-        })?
+        sandfish::engine::contact::twisting::TwistingResistance::deserialize(name).map_err(
+            |_| sandfish::SandfishError::invalid("--twisting", &args.twisting, "none or marshall"),
+        )?
     };
     let config = BenchConfig {
         particle_counts: args.particles,

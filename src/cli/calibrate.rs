@@ -2,13 +2,13 @@
 //! repose test, compared with the paper's angles, and the paper's analysis re-done.
 
 use clap::Args;
-use sandfish::experiments::experiment_files::ReposeExperiment;
-use sandfish::experiments::repose::ReposePreset;
-use sandfish::experiments::repose_design::{
+use sandfish::engine::io::write_atomically;
+use sandfish::study::experiments::experiment_files::ReposeExperiment;
+use sandfish::study::experiments::repose::ReposePreset;
+use sandfish::study::experiments::repose_design::{
     CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
     parity_plot, results_csv,
 };
-use sandfish::report::write_atomically;
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
 
@@ -19,7 +19,7 @@ pub struct CalibrateArgs {
     #[arg(long, default_value = "paper")]
     design: String,
     /// Scale preset: quick, reference or paper (the files
-    /// validation/scenarios/experiments/repose_SCALE.toml).
+    /// src/study/presets/repose_SCALE.toml).
     #[arg(long, default_value = "quick")]
     scale: String,
     /// A repose experiment file (docs/scenario-format.md, "Experiment files") instead of

@@ -2,7 +2,7 @@
 
 use clap::Subcommand;
 use sandfish::Result;
-use sandfish::geometry::{shapes::NamedShape, stl};
+use sandfish::engine::geometry::{shapes::NamedShape, stl};
 use std::path::PathBuf;
 
 /// Generated tools and STL files.

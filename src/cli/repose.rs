@@ -3,9 +3,11 @@
 
 use clap::Args;
 use sandfish::Result;
-use sandfish::analysis::repose_angle::{ReposeOptions, measure_repose_angle, parse_pile_csv};
-use sandfish::record::vtk::{particles_vtk, write_vtk};
-use sandfish::report::write_atomically;
+use sandfish::engine::io::write_atomically;
+use sandfish::engine::record::vtk::{particles_vtk, write_vtk};
+use sandfish::study::analysis::repose_angle::{
+    ReposeOptions, measure_repose_angle, parse_pile_csv,
+};
 use std::path::PathBuf;
 
 /// Arguments of `repose-angle`.

@@ -2,19 +2,19 @@
 
 use clap::Args;
 use sandfish::Result;
-use sandfish::analysis::repose_angle::pile_csv;
-use sandfish::experiments::experiment_files::ReposeExperiment;
-use sandfish::experiments::repose::{
+use sandfish::engine::io::write_atomically;
+use sandfish::study::analysis::repose_angle::pile_csv;
+use sandfish::study::experiments::experiment_files::ReposeExperiment;
+use sandfish::study::experiments::repose::{
     ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose,
 };
-use sandfish::report::write_atomically;
 use std::path::PathBuf;
 
 /// Arguments of `repose`.
 #[derive(Args)]
 pub struct ReposeRunArgs {
     /// Scale preset: quick, reference or paper (the files
-    /// validation/scenarios/experiments/repose_SCALE.toml).
+    /// src/study/presets/repose_SCALE.toml).
     #[arg(long, default_value = "quick")]
     scale: String,
     /// A repose experiment file (docs/scenario-format.md, "Experiment files") instead of

@@ -26,10 +26,10 @@ pub enum RsmCommand {
 pub fn run(cmd: RsmCommand) -> Result<()> {
     match cmd {
         RsmCommand::Fit { file, target } => {
-            let data = sandfish::calibration::rsm_file::read_design_csv(&file)?;
+            let data = sandfish::study::calibration::rsm_file::read_design_csv(&file)?;
             print!(
                 "{}",
-                sandfish::calibration::rsm_file::rsm_fit_report(&data, target)?
+                sandfish::study::calibration::rsm_file::rsm_fit_report(&data, target)?
             );
         }
     }

@@ -2,10 +2,12 @@
 //! docs/running-long-simulations.md).
 
 use clap::Args;
-use sandfish::experiments::experiment_files::{ExperimentKind, ReposeExperiment, experiment_kind};
-use sandfish::experiments::presets::ToolPreset;
-use sandfish::scenario::Scenario;
-use sandfish::scenario::runner::{RunOptions, run_scenario};
+use sandfish::engine::scenario::Scenario;
+use sandfish::engine::scenario::runner::{RunOptions, run_scenario};
+use sandfish::study::experiments::experiment_files::{
+    ExperimentKind, ReposeExperiment, experiment_kind,
+};
+use sandfish::study::experiments::presets::ToolPreset;
 use sandfish::{Result, SandfishError};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -2,12 +2,12 @@
 
 use clap::Subcommand;
 use sandfish::Result;
-use sandfish::paper::soil_tables::fig5c_particle_sizes;
-use sandfish::theory::soil::{
+use sandfish::study::paper::soil_tables::fig5c_particle_sizes;
+use sandfish::study::theory::soil::{
     ISSS_LIMITS, USDA_LIMITS, bulk_density_kg_m3, dry_basis_moisture_percent, isss_texture_class,
     texture_fractions_from_distribution, usda_texture_class,
 };
-use sandfish::theory::wedge_balance::{WedgeSoilInputs, wedge_force_balance};
+use sandfish::study::theory::wedge_balance::{WedgeSoilInputs, wedge_force_balance};
 
 #[derive(Subcommand)]
 pub enum SoilCommand {

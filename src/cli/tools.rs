@@ -3,16 +3,16 @@
 
 use clap::Args;
 use sandfish::Result;
-use sandfish::experiments::presets::ToolPreset;
-use sandfish::report::tools_section::{full_options, render, run_with_progress};
-use sandfish::report::write_report;
+use sandfish::study::experiments::presets::ToolPreset;
+use sandfish::study::report::tools_section::{full_options, render, run_with_progress};
+use sandfish::study::report::write_report;
 use std::path::PathBuf;
 
 /// Arguments of `tools`.
 #[derive(Args)]
 pub struct ToolsArgs {
     /// Scale: quick, reference or paper (the files
-    /// validation/scenarios/experiments/tools_SCALE.toml).
+    /// src/study/presets/tools_SCALE.toml).
     #[arg(long, default_value = "quick")]
     preset: String,
     /// A tools experiment file (docs/scenario-format.md, "Experiment files") instead of

@@ -3,12 +3,12 @@
 #![allow(dead_code)] // each test file uses a subset
 
 use nalgebra::Vector3;
-use sandfish::contact::CohesionModel;
-use sandfish::integrator::Integrator;
-use sandfish::material::{InteractionPair, Material};
-use sandfish::particles::SphereSpec;
-use sandfish::walls::{Wall, WallShape};
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::integrator::Integrator;
+use sandfish::engine::material::{InteractionPair, Material};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::walls::{Wall, WallShape};
+use sandfish::engine::world::{World, WorldBuilder};
 
 /// Chung & Ooi (2011) test 1 glass: E = 48 GPa, ν = 0.20, ρ = 2800 kg/m³ (G = E/(2(1+ν))).
 pub fn glass() -> Material {

@@ -4,12 +4,12 @@
 #![allow(dead_code)] // the test and the example use different subsets
 
 use nalgebra::Vector3;
-use sandfish::contact::CohesionModel;
-use sandfish::integrator::Integrator;
-use sandfish::material::{InteractionPair, Material, effective_young_modulus};
-use sandfish::particles::SphereSpec;
-use sandfish::walls::{Wall, WallShape};
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::integrator::Integrator;
+use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::walls::{Wall, WallShape};
+use sandfish::engine::world::{World, WorldBuilder};
 
 /// A benchmark material from its Young's modulus (Pa), Poisson ratio and density (kg/m³);
 /// sandfish takes the shear modulus G = E/(2(1+ν)).

@@ -4,15 +4,15 @@
 #![allow(dead_code)] // each test file uses a subset
 
 use nalgebra::Vector3;
-use sandfish::contact::hertz::hertz_normal_force;
-use sandfish::contact::mindlin::mindlin_tangential_stiffness;
-use sandfish::integrator::Integrator;
-use sandfish::material::{
+use sandfish::engine::contact::hertz::hertz_normal_force;
+use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
+use sandfish::engine::integrator::Integrator;
+use sandfish::engine::material::{
     InteractionPair, Material, effective_shear_modulus, effective_young_modulus,
 };
-use sandfish::particles::SphereSpec;
-use sandfish::walls::{Wall, WallShape};
-use sandfish::world::{World, WorldBuilder};
+use sandfish::engine::particles::SphereSpec;
+use sandfish::engine::walls::{Wall, WallShape};
+use sandfish::engine::world::{World, WorldBuilder};
 
 pub const G: f64 = 9.81;
 

@@ -1,5 +1,0 @@
-//! Recorders: files written from the simulation state between steps.
-
-pub mod binary;
-pub mod checkpoint;
-pub mod vtk;

@@ -1,0 +1,265 @@
+//! One tool in one settled bed (`docs/tools-in-soil.md` §2): the tool mesh is placed at its
+//! start position in a copy of the bed, the grains it overlaps or encloses are removed (the
+//! cavity closing and the tool's impulsive start are the start-up transient the stable window
+//! excludes), then it moves at constant velocity (rigid tools) or by its own deformation (the
+//! travelling wave) while the force on it and, optionally, its per-triangle forces are recorded
+//! every step.
+
+use nalgebra::{Rotation3, Vector3};
+use std::path::PathBuf;
+
+use super::soil_bin::{SettledBed, SoilModel, bin_world_builder};
+use crate::engine::geometry::TriangleMesh;
+use crate::engine::geometry::mesh_wall::MeshWall;
+use crate::engine::geometry::motion::Motion;
+use crate::engine::record::vtk::{DataArray, particles_vtk, triangle_mesh_vtk, write_vtk};
+use crate::engine::walls::{Wall, WallMotion, WallShape};
+use crate::engine::world::World;
+use crate::{Result, SandfishError};
+
+/// How a tool moves and what is recorded.
+#[derive(Debug, Clone)]
+pub struct ToolRunSpec {
+    /// Translation of the tool frame's origin to its start position (m).
+    pub start_offset_m: Vector3<f64>,
+    /// Constant rigid velocity (m/s); zero for a tool that only deforms.
+    pub velocity_m_s: Vector3<f64>,
+    /// Deformation in the tool frame ([`Motion::Fixed`] for rigid tools).
+    pub deformation: Motion,
+    /// Simulated duration (s).
+    pub duration_s: f64,
+    /// Largest overlap, as a fraction of the smaller radius, before the run stops.
+    pub max_overlap_fraction: f64,
+    /// Stable window [start, end] (s) over which per-triangle forces are averaged.
+    pub window_s: (f64, f64),
+    /// Sample per-triangle forces every `triangle_every` steps inside the window (0: never);
+    /// their sum is always kept, each sampled row only with `keep_triangle_rows`.
+    pub triangle_every: u64,
+    pub keep_triangle_rows: bool,
+    /// Write VTK snapshots (particles, tool mesh with pressure) every `interval_s` into `dir`.
+    pub vtk: Option<VtkOutput>,
+}
+
+/// VTK snapshot output of a run.
+#[derive(Debug, Clone)]
+pub struct VtkOutput {
+    pub dir: PathBuf,
+    pub prefix: String,
+    pub interval_s: f64,
+}
+
+/// What one run recorded.
+#[derive(Debug, Clone)]
+pub struct ToolRunRecord {
+    /// Time after each step (s).
+    pub time_s: Vec<f64>,
+    /// Force the soil exerts on the tool (N), each step.
+    pub force_n: Vec<Vector3<f64>>,
+    /// Sum over the sampled steps of each triangle's force on the tool (N), and the number of
+    /// sampled steps.
+    pub triangle_force_sum: Vec<Vector3<f64>>,
+    pub triangle_samples: u64,
+    /// Sampled rows of per-triangle forces (N), if kept.
+    pub triangle_forces: Vec<Vec<Vector3<f64>>>,
+    /// Time of each row of `triangle_forces` (s).
+    pub triangle_times_s: Vec<f64>,
+    /// Tool mesh in its start placement (tool frame + offset).
+    pub start_mesh: TriangleMesh,
+    /// Grains removed at the start (overlapping or inside the tool).
+    pub removed_grains: usize,
+    /// Grains in the run.
+    pub grains: usize,
+    pub steps: u64,
+    pub time_step_s: f64,
+}
+
+/// Solid angle (sr) of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983):
+/// tan(Ω/2) = a·(b×c) / (|a||b||c| + (a·b)|c| + (a·c)|b| + (b·c)|a|).
+fn solid_angle(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> f64 {
+    let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
+    let num = a.dot(&b.cross(&c));
+    let den = la * lb * lc + a.dot(&b) * lc + a.dot(&c) * lb + b.dot(&c) * la;
+    2.0 * num.atan2(den)
+}
+
+/// Whether `x` lies inside the closed, outward-oriented `mesh` (winding number > ½).
+pub fn inside_closed_mesh(mesh: &TriangleMesh, x: &Vector3<f64>) -> bool {
+    let total: f64 = (0..mesh.triangles().len())
+        .map(|t| {
+            let [a, b, c] = mesh.triangle_vertices(t);
+            solid_angle(a - x, b - x, c - x)
+        })
+        .sum();
+    total > 2.0 * std::f64::consts::PI
+}
+
+/// Run `tool` (in its tool frame) through `bed`; `progress(t, duration)` is called every 1 %.
+pub fn run_tool(
+    bed: &SettledBed,
+    model: &SoilModel,
+    tool: &TriangleMesh,
+    spec: &ToolRunSpec,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<ToolRunRecord> {
+    if !(spec.duration_s > 0.0
+        && spec.window_s.0 < spec.window_s.1
+        && spec.window_s.1 <= spec.duration_s + 1e-12)
+    {
+        return Err(SandfishError::invalid(
+            "tool_run.window_s",
+            format!("{:?} in a run of {} s", spec.window_s, spec.duration_s),
+            "0 ≤ start < end ≤ duration",
+        ));
+    }
+    // The wall in its start placement, built in the tool frame then translated without advancing
+    // its deformation clock (dt = 0), so a travelling wave keeps the phase of eq. (2) at t = 0.
+    let mut mesh_wall = MeshWall::new(tool.clone(), spec.deformation)?;
+    mesh_wall.advance(
+        &Rotation3::identity(),
+        &Vector3::zeros(),
+        &spec.start_offset_m,
+        0.0,
+    );
+    let start_mesh = mesh_wall.mesh().clone();
+    let mut probe = WallShape::Mesh(Box::new(mesh_wall.clone()));
+    let (lo, hi) = start_mesh.bounding_box();
+    let mut keep = vec![true; bed.positions.len()];
+    for (i, (c, &r)) in bed.positions.iter().zip(&bed.radii_m).enumerate() {
+        let near = (0..3).all(|a| c[a] > lo[a] - r && c[a] < hi[a] + r);
+        if !near {
+            continue;
+        }
+        let mut touches = false;
+        probe.sphere_contacts(c, r, 0.0, &mut |_, s| touches |= s.overlap > 0.0);
+        if touches || inside_closed_mesh(&start_mesh, c) {
+            keep[i] = false;
+        }
+    }
+    let top = bed.surface_z_m.max(hi.z) + 0.02;
+    let mut b = bin_world_builder(model, bed.length_m, bed.width_m, top)?;
+    b.max_overlap_fraction(spec.max_overlap_fraction);
+    let specs = bed.sphere_specs(0);
+    let mut grains = 0;
+    for (s, _) in specs.into_iter().zip(&keep).filter(|(_, k)| **k) {
+        b.add_sphere(s);
+        grains += 1;
+    }
+    let pivot = spec.start_offset_m;
+    let tool_wall = b.add_wall(
+        Wall::new(WallShape::Mesh(Box::new(mesh_wall)), 1).with_motion(WallMotion {
+            velocity: spec.velocity_m_s,
+            angular_velocity: Vector3::zeros(),
+            pivot,
+        }),
+    );
+    let mut world = b.build()?;
+    let dt = world.time_step();
+    let steps = (spec.duration_s / dt).round() as u64;
+    let report_every = (steps / 100).max(1);
+    let vtk_every = spec
+        .vtk
+        .as_ref()
+        .map(|v| ((v.interval_s / dt).round() as u64).max(1));
+    let mut rec = ToolRunRecord {
+        time_s: Vec::with_capacity(steps as usize),
+        force_n: Vec::with_capacity(steps as usize),
+        triangle_force_sum: vec![Vector3::zeros(); start_mesh.triangles().len()],
+        triangle_samples: 0,
+        triangle_forces: Vec::new(),
+        triangle_times_s: Vec::new(),
+        start_mesh,
+        removed_grains: keep.iter().filter(|k| !**k).count(),
+        grains,
+        steps,
+        time_step_s: dt,
+    };
+    for step in 1..=steps {
+        world.step()?;
+        let t = world.time();
+        let wall = &world.walls()[tool_wall];
+        rec.time_s.push(t);
+        rec.force_n.push(wall.force);
+        let in_window = t > spec.window_s.0 - 0.5 * dt && t <= spec.window_s.1 + 0.5 * dt;
+        if spec.triangle_every > 0
+            && step % spec.triangle_every == 0
+            && in_window
+            && let WallShape::Mesh(m) = &wall.shape
+        {
+            for (sum, f) in rec.triangle_force_sum.iter_mut().zip(m.triangle_forces()) {
+                *sum += f;
+            }
+            rec.triangle_samples += 1;
+            rec.triangle_times_s.push(t);
+            if spec.keep_triangle_rows {
+                rec.triangle_forces.push(m.triangle_forces().to_vec());
+            }
+        }
+        if let (Some(v), Some(every)) = (&spec.vtk, vtk_every)
+            && (step % every == 0 || step == 1)
+        {
+            write_snapshot(&world, tool_wall, v, step)?;
+        }
+        if step % report_every == 0 {
+            progress(t, spec.duration_s);
+        }
+    }
+    Ok(rec)
+}
+
+/// Particles (velocity, force, radius) and the tool mesh with its per-triangle pressure.
+fn write_snapshot(world: &World, tool_wall: usize, out: &VtkOutput, step: u64) -> Result<()> {
+    std::fs::create_dir_all(&out.dir).map_err(|e| SandfishError::io(&out.dir, e))?;
+    let p = world.particles();
+    let title = format!("{} t = {:.6} s", out.prefix, world.time());
+    let parts = particles_vtk(
+        &title,
+        &p.position,
+        &p.radius,
+        &[
+            DataArray::Vectors("velocity_m_s", &p.velocity),
+            DataArray::Vectors("force_n", &p.force),
+        ],
+    )?;
+    write_vtk(
+        &out.dir
+            .join(format!("{}_particles_{step:07}.vtk", out.prefix)),
+        &parts,
+    )?;
+    if let WallShape::Mesh(m) = &world.walls()[tool_wall].shape {
+        let mesh = m.mesh();
+        let pressure: Vec<f64> = (0..mesh.triangles().len())
+            .map(|t| -m.triangle_forces()[t].dot(&mesh.normal(t)) / mesh.triangle_area(t))
+            .collect();
+        let tris: Vec<[usize; 3]> = mesh
+            .triangles()
+            .iter()
+            .map(|t| [t[0] as usize, t[1] as usize, t[2] as usize])
+            .collect();
+        let text = triangle_mesh_vtk(
+            &title,
+            mesh.vertices(),
+            &tris,
+            &[DataArray::Scalars("pressure_pa", &pressure)],
+        )?;
+        write_vtk(
+            &out.dir.join(format!("{}_tool_{step:07}.vtk", out.prefix)),
+            &text,
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::geometry::shapes::wedge::{WedgeParams, wedge};
+
+    #[test]
+    fn winding_number_tells_inside_from_outside() {
+        let w = wedge(&WedgeParams::with_angle_deg(40.0)).unwrap().mesh;
+        // The tip is at x = 0 and the faces run back to −x; the wedge's centre line is z = 0.
+        assert!(inside_closed_mesh(&w, &Vector3::new(-0.05, 0.0, 0.0)));
+        assert!(!inside_closed_mesh(&w, &Vector3::new(0.01, 0.0, 0.0)));
+        assert!(!inside_closed_mesh(&w, &Vector3::new(-0.05, 0.0, 0.05)));
+    }
+}

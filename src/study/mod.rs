@@ -1,0 +1,17 @@
+//! The paper's study, built on [`crate::engine`] only.
+//!
+//! - [`experiments`]: the lifting-cylinder repose test, the paper's 46 calibration runs through
+//!   it, the soil bin and the tools moving through it (wedge sweep, serrated wedges, swing).
+//! - [`calibration`]: Plackett–Burman, steepest ascent, Box–Behnken, response surface, ANOVA.
+//! - [`analysis`]: the angle-of-repose fit (for piles from any engine), window statistics.
+//! - [`theory`]: closed-form soil calculators (eqs 3–4, texture) and the wedge force balance.
+//! - [`paper`]: typed loader for the tables in `paper_data/`.
+//! - [`report`], [`plot`]: the reproduction report and its SVG plots.
+
+pub mod analysis;
+pub mod calibration;
+pub mod experiments;
+pub mod paper;
+pub mod plot;
+pub mod report;
+pub mod theory;
