@@ -3,7 +3,7 @@
 
 use clap::Args;
 use sandfish::engine::scenario::Scenario;
-use sandfish::engine::scenario::runner::{RunOptions, run_scenario};
+use sandfish::engine::scenario::runner::{CHECKPOINT_FILE, RunOptions, run_scenario};
 use sandfish::study::experiments::experiment_files::{
     ExperimentKind, ReposeExperiment, experiment_kind,
 };
@@ -118,7 +118,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     if outcome.interrupted {
         println!(
             "interrupted: checkpoint written to {}; continue with `sandfish run {} --out {} --resume`",
-            out_dir.join("checkpoint.bin").display(),
+            out_dir.join(CHECKPOINT_FILE).display(),
             args.scenario.display(),
             out_dir.display()
         );

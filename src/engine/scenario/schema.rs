@@ -1,7 +1,7 @@
 //! The scenario file as written: plain serde types mirroring the TOML, every table with
 //! `deny_unknown_fields`, so a misspelt key is an error and not a silently ignored setting.
-//! Ranges are checked afterwards by [`super::Scenario::from_toml_str`]; every key, its unit and
-//! its allowed range are listed in `docs/scenario-format.md`.
+//! Ranges are checked by [`super::Scenario::new`]; every key, its unit and its allowed range
+//! are listed in `docs/scenario-format.md`.
 
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
@@ -84,7 +84,7 @@ pub enum IntegratorName {
 }
 
 /// `[time_step]`: exactly one of `seconds` and `rayleigh_fraction`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeStepSection {
     /// Absolute step (s).
@@ -99,7 +99,7 @@ pub struct TimeStepSection {
 }
 
 /// `[run]`: exactly one of `duration_s` and `steps`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSection {
     /// Simulated time (s); rounded to the nearest whole number of steps (at least one).
