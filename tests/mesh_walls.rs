@@ -985,53 +985,99 @@ fn world_swinging_sandfish_cheek_kicks_a_grain() {
     assert!(vn > v_n && vn < 1.45 * v_n, "grain v_n = {vn}, cheek {v_n}");
 }
 
+/// A scenario with one soil sphere far from the walls and the `[[geometry]]` entries `geometry`
+/// (soil and steel, the pairs between them).
+fn scenario_with_walls(geometry: &str) -> String {
+    format!(
+        r#"
+name = "mesh_walls"
+[world]
+gravity_m_s2 = [0.0, 0.0, 0.0]
+domain_min_m = [-0.2, -0.2, -0.2]
+domain_max_m = [0.2, 0.2, 0.2]
+[time_step]
+rayleigh_fraction = 0.1
+max_impact_velocity_m_s = 2.0
+[run]
+steps = 1
+[[materials]]
+name = "soil"
+shear_modulus_pa = 20.0e6
+poisson_ratio = 0.4
+density_kg_m3 = 2100.0
+[[materials]]
+name = "steel"
+shear_modulus_pa = 79.0e9
+poisson_ratio = 0.3
+density_kg_m3 = 7850.0
+[[interactions]]
+materials = ["soil", "soil"]
+restitution = 0.187
+static_friction = 0.54
+rolling_friction = 0.462
+[[interactions]]
+materials = ["soil", "steel"]
+restitution = 0.355
+static_friction = 0.7
+rolling_friction = 0.5
+[[particles]]
+material = "soil"
+radius_m = 0.01
+position_m = [0.15, 0.15, 0.15]
+{geometry}"#
+    )
+}
+
 #[test]
 fn scenario_mesh_walls_from_toml_including_an_stl_file() {
+    use sandfish::engine::geometry::shapes::NamedShape;
     use sandfish::engine::geometry::stl::{StlFormat, write_stl};
-    use sandfish::engine::geometry::wall_spec::MeshWallSpec;
-    let dir = std::env::temp_dir().join(format!("sandfish_wall_spec_{}", std::process::id()));
+    use sandfish::engine::scenario::Scenario;
+    let dir = std::env::temp_dir().join(format!("sandfish_mesh_walls_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // A CAD-like export in mm of a 30° wedge, imported back as a wall.
-    let wedge30 = sandfish::engine::geometry::shapes::NamedShape::Wedge { alpha_deg: 30.0 }
-        .generate()
-        .unwrap();
+    let walls = |geometry: &str| -> sandfish::Result<Vec<Wall>> {
+        let text = scenario_with_walls(geometry);
+        let scenario = Scenario::parse(&text, &dir, "scenario.toml")?;
+        Ok(scenario.build_world()?.walls().to_vec())
+    };
+    // A CAD-like export in mm of a 30° wedge, imported back as a wall; the rotation about a
+    // pivot at the placement with zero angular velocity is a translation with that pivot.
+    let wedge30 = NamedShape::Wedge { alpha_deg: 30.0 }.generate().unwrap();
     write_stl(&dir.join("wedge30.stl"), &wedge30, StlFormat::Binary, 1e-3).unwrap();
-    let stl_spec = MeshWallSpec::from_toml(
-        "scenario.toml",
+    let stl = walls(
         r#"
-shape = "stl"
-file = "wedge30.stl"
+[[geometry]]
+kind = "stl"
+material = "steel"
+path = "wedge30.stl"
 unit = "mm"
-translate_m = [0.0, 0.0, 0.05]
-velocity_m_s = [0.1, 0.0, 0.0]
+placement = { offset_m = [0.0, 0.0, 0.05] }
+motion = { kind = "rotation", angular_velocity_rad_s = [0.0, 0.0, 0.0], pivot_m = [0.0, 0.0, 0.05], velocity_m_s = [0.1, 0.0, 0.0] }
 "#,
     )
     .unwrap();
-    let (shape, motion) = stl_spec.build(&dir).unwrap();
-    let WallShape::Mesh(m) = &shape else {
+    let WallShape::Mesh(m) = &stl[0].shape else {
         panic!("mesh")
     };
     assert_eq!(m.mesh().triangles().len(), wedge30.triangles().len());
     let (lo, hi) = m.mesh().bounding_box();
     // f32 coordinates in mm: ~1e-9 m.
     assert!((hi.x - 0.0).abs() < 1e-8 && (0.5 * (lo.z + hi.z) - 0.05).abs() < 1e-8);
-    assert_eq!(motion.velocity, Vector3::new(0.1, 0.0, 0.0));
-    assert_eq!(motion.pivot, Vector3::new(0.0, 0.0, 0.05));
+    assert_eq!(stl[0].motion.velocity, Vector3::new(0.1, 0.0, 0.0));
+    assert_eq!(stl[0].motion.pivot, Vector3::new(0.0, 0.0, 0.05));
     // The body with its wave, placed 5 cm up: the wave acts in body coordinates.
-    let body_spec = MeshWallSpec::from_toml(
-        "scenario.toml",
+    let placed = walls(
         r#"
-shape = "sandfish-body"
-translate_m = [0.01, 0.0, 0.05]
-[travelling_wave]
-amplitude_m = 0.03
-wavelength_m = 0.12
-wave_speed_m_s = 0.3
+[[geometry]]
+kind = "sandfish_body"
+material = "steel"
+placement = { offset_m = [0.01, 0.0, 0.05] }
+motion = { kind = "travelling_wave", amplitude_m = 0.03, wavelength_m = 0.12, wave_speed_m_s = 0.3, advance_speed_m_s = 0.0 }
 "#,
     )
     .unwrap();
-    let (mut body, _) = body_spec.build(&dir).unwrap();
-    let reference = body_spec.body_mesh(&dir).unwrap();
+    let mut body = placed[0].shape.clone();
+    let reference = NamedShape::SandfishBody.generate().unwrap();
     body.advance(&WallMotion::at_rest(), 0.05);
     let WallShape::Mesh(m) = &body else {
         panic!("mesh")
@@ -1042,11 +1088,16 @@ wave_speed_m_s = 0.3
         // Placement adds exact offsets; round-off of the sines ~1e-17 m.
         assert!((x - (b + Vector3::new(0.01, dy, 0.05))).norm() < 1e-15);
     }
-    let bad = MeshWallSpec::from_toml("scenario.toml", "shape = \"stl\"\n")
-        .unwrap()
-        .build(&dir);
-    assert!(bad.unwrap_err().to_string().contains("mesh_walls.file"));
-    let unknown = MeshWallSpec::from_toml("scenario.toml", "shape = \"wedge\"\nalpha = 3\n");
+    let no_file = "[[geometry]]\nkind = \"stl\"\nmaterial = \"steel\"\nunit = \"mm\"\n";
+    let bad = walls(no_file);
+    assert!(
+        bad.unwrap_err()
+            .to_string()
+            .contains("missing field `path`")
+    );
+    let unknown = walls(
+        "[[geometry]]\nkind = \"wedge\"\nmaterial = \"steel\"\nalpha_deg = 40.0\nalpha = 3\n",
+    );
     assert!(unknown.unwrap_err().to_string().contains("scenario.toml"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

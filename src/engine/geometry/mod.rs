@@ -1,8 +1,9 @@
 //! Walls made of triangle meshes: mesh topology and coplanar patches ([`mesh`]), sphere–triangle
 //! closest points ([`sphere_triangle`]), the sphere–mesh contact rule ([`mesh_contact`]),
 //! triangle binning ([`triangle_grid`]), STL files ([`stl`]), prescribed kinematics ([`motion`]),
-//! force/pressure recording ([`recording`]) and the paper's generated tools ([`shapes`]).
-//! Derivations: `docs/geometry.md`.
+//! force/pressure recording ([`recording`]), the paper's generated tools ([`shapes`]) and a mesh
+//! as a `World` wall ([`mesh_wall`]). Scenario files give mesh walls as `[[geometry]]` entries
+//! (`crate::engine::scenario`). Derivations: `docs/geometry.md`.
 
 pub mod mesh;
 pub mod mesh_contact;
@@ -13,7 +14,6 @@ pub mod shapes;
 pub mod sphere_triangle;
 pub mod stl;
 pub mod triangle_grid;
-pub mod wall_spec;
 
 pub use mesh::TriangleMesh;
 pub use mesh_contact::{

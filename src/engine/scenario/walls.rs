@@ -192,7 +192,10 @@ fn stl_mesh(
     parse_stl(&full.display().to_string(), &bytes, scale)
 }
 
-/// A mesh wall of `material`: the mesh as generated or read, moved to its placement.
+/// A mesh wall of `material`: the mesh as generated or read is the body frame, placed in the
+/// world at x = R b + T by `placement`. A rigid mesh's vertices are moved to the placement (its
+/// rigid motion then starts from R = I, T = 0); a deforming mesh keeps the body frame, where
+/// its travelling wave acts, so the placement does not change the wave's phase or direction.
 fn mesh_wall(
     path: &str,
     mut mesh: TriangleMesh,
@@ -201,9 +204,14 @@ fn mesh_wall(
     material: usize,
 ) -> Result<Wall> {
     let (rotation, translation) = placement_transform(path, placement)?;
-    mesh.transform(&rotation, &translation);
     let (rigid, deformation) = motions(path, motion, true)?;
-    let shape = WallShape::mesh(mesh, deformation).map_err(|e| at(path, e))?;
+    let shape = if matches!(deformation, Motion::Fixed) {
+        mesh.transform(&rotation, &translation);
+        WallShape::mesh(mesh, deformation)
+    } else {
+        WallShape::mesh_placed(mesh, deformation, rotation, translation)
+    }
+    .map_err(|e| at(path, e))?;
     Ok(Wall::new(shape, material).with_motion(rigid))
 }
 
