@@ -1,10 +1,12 @@
 //! The scenario file as written: plain serde types mirroring the TOML, every table with
 //! `deny_unknown_fields`, so a misspelt key is an error and not a silently ignored setting.
-//! Ranges are checked by [`super::Scenario::new`]; every key, its unit and its allowed range
-//! are listed in `docs/scenario-format.md`.
+//! Code builds the same values to describe a world without a file. Ranges are checked by
+//! [`super::Scenario::new`]; every key, its unit and its allowed range are listed in
+//! `docs/scenario-format.md`.
 
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
+use crate::{Result, SandfishError};
 use serde::{Deserialize, Serialize};
 
 /// A 3-vector in a scenario file, `[x, y, z]`.
@@ -47,6 +49,21 @@ pub struct ScenarioFile {
     /// Output files.
     #[serde(default)]
     pub output: OutputSection,
+}
+
+impl ScenarioFile {
+    /// The scenario as TOML text: [`super::Scenario::parse`] of it gives back an equal
+    /// `ScenarioFile` (every f64 is written in Rust's shortest round-trip form), so the same
+    /// world and the same hash.
+    pub fn to_toml_string(&self) -> Result<String> {
+        toml::to_string(self).map_err(|e| {
+            SandfishError::invalid(
+                "scenario",
+                e.to_string().trim_end(),
+                "a scenario TOML can write",
+            )
+        })
+    }
 }
 
 /// `[world]`.
