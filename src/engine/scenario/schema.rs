@@ -1,10 +1,12 @@
 //! The scenario file as written: plain serde types mirroring the TOML, every table with
 //! `deny_unknown_fields`, so a misspelt key is an error and not a silently ignored setting.
-//! Ranges are checked afterwards by [`super::Scenario::from_toml_str`]; every key, its unit and
-//! its allowed range are listed in `docs/scenario-format.md`.
+//! Code builds the same values to describe a world without a file. Ranges are checked by
+//! [`super::Scenario::new`]; every key, its unit and its allowed range are listed in
+//! `docs/scenario-format.md`.
 
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
+use crate::{Result, SandfishError};
 use serde::{Deserialize, Serialize};
 
 /// A 3-vector in a scenario file, `[x, y, z]`.
@@ -49,6 +51,21 @@ pub struct ScenarioFile {
     pub output: OutputSection,
 }
 
+impl ScenarioFile {
+    /// The scenario as TOML text: [`super::Scenario::parse`] of it gives back an equal
+    /// `ScenarioFile` (every f64 is written in Rust's shortest round-trip form), so the same
+    /// world and the same hash.
+    pub fn to_toml_string(&self) -> Result<String> {
+        toml::to_string(self).map_err(|e| {
+            SandfishError::invalid(
+                "scenario",
+                e.to_string().trim_end(),
+                "a scenario TOML can write",
+            )
+        })
+    }
+}
+
 /// `[world]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -84,7 +101,7 @@ pub enum IntegratorName {
 }
 
 /// `[time_step]`: exactly one of `seconds` and `rayleigh_fraction`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeStepSection {
     /// Absolute step (s).
@@ -99,7 +116,7 @@ pub struct TimeStepSection {
 }
 
 /// `[run]`: exactly one of `duration_s` and `steps`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSection {
     /// Simulated time (s); rounded to the nearest whole number of steps (at least one).
