@@ -972,7 +972,7 @@ fn repose_files_choose_the_rolling_resistance_form() {
     }
     // The committed LIGGGHTS comparison runs its table with LIGGGHTS's form.
     let path = root()
-        .join("validation/repose_quick_relative_spin_no_cohesion/repose_quick_relative_spin.toml");
+        .join("validation/investigations/repose_quick_relative_spin_no_cohesion/repose_quick_relative_spin.toml");
     let file = ReposeExperiment::from_file(&path).unwrap();
     assert_eq!(
         file.preset.rolling_resistance,

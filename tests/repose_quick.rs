@@ -1,7 +1,7 @@
 //! Snapshot tests of the lifting-cylinder repose test at the `quick` scale (docs/repose.md,
 //! "Simulation set-up" and "Results and investigation"): the Table 9 set and the 12
 //! Plackett–Burman runs of Table 5, seed 1, against the values pinned from
-//! `validation/repose_quick/runs/` (packing seeds 1, 2, 3).
+//! `validation/reference/repose_quick/runs/` (packing seeds 1, 2, 3).
 //!
 //! A run is deterministic, so on the machine that pinned the values they come back bit for bit
 //! and the insta snapshots (rounded to 0.1° / 0.1 mm so a reader sees them) hold exactly. The
@@ -22,7 +22,7 @@ enum Pinned {
     Column([f64; 3]),
 }
 
-/// validation/repose_quick/runs/{id}_seed{1,2,3}.csv (2026-12-14, k = 2.5, 680 spheres; PB run 6
+/// validation/reference/repose_quick/runs/{id}_seed{1,2,3}.csv (2026-12-14, k = 2.5, 680 spheres; PB run 6
 /// seed 3 after the two-sided tube faces, docs/repose.md "Apparatus").
 const PINNED: [(&str, Pinned); 13] = [
     ("pb01", Pinned::Column([45.24, 45.28, 46.97])),

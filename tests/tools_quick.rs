@@ -55,7 +55,7 @@ fn beds_reload_bit_identically() {
     assert_eq!(study().beds.len(), 3);
 }
 
-/// Measured at quick scale, seeds 1–3 of the full quick set (validation/tools_quick/README.md;
+/// Measured at quick scale, seeds 1–3 of the full quick set (validation/reference/tools_quick/README.md;
 /// the runs of seeds 1–3 are the same runs as here): (α, mean of R/R(40°) over the three
 /// seeds, seed-to-seed sd of R/R(40°)).
 const PINNED_SWEEP: [(f64, f64, f64); 2] = [(30.0, PIN30, SD30), (50.0, PIN50, SD50)];

@@ -28,7 +28,7 @@ pub enum RollingResistance {
     /// R_j) and without its twist part, as LIGGGHTS 3.8 `rolling_friction cdt` applies it; at a
     /// wall, the same torque with the particle's own spin, the arm R_i − δ/2 (centre to contact
     /// point) and the twist removed.
-    /// For comparison with LIGGGHTS (validation/liggghts/, docs/contact-models.md §Rolling).
+    /// For comparison with LIGGGHTS (validation/cross-engine/liggghts/, docs/contact-models.md §Rolling).
     RelativeSpin,
     /// [`rvd_rolling_torque`]: EDEM's "RVD" (relative velocity dependent) rolling friction, the
     /// same torque −μ_r N R* ω̂_rel on both particles of a contact, ω̂_rel the unit tangential
@@ -50,7 +50,7 @@ pub enum RollingResistance {
     /// [`liggghts_epsd2_rolling_torque`]: `RelativeSpinSpring` as LIGGGHTS 3.8's `epsd2`
     /// computes it, the stored torque kept unprojected when the contact turns and the cap
     /// μ_r |F_n| R* on the damped normal force. Only to trace the two engines' difference
-    /// (validation/liggghts/); the World passes μ_r |F_n| as the contact's `friction_load`.
+    /// (validation/cross-engine/liggghts/); the World passes μ_r |F_n| as the contact's `friction_load`.
     LiggghtsEpsd2,
 }
 

@@ -333,7 +333,7 @@ impl ReposePreset {
     }
 
     /// `reference`: k = 1.1 (1.1/2.2/3.3 mm), step at 0.5 of the stability bound (k = 1.15
-    /// before session 6: validation/repose_reference/scenario.toml).
+    /// before session 6: validation/archive/repose_reference_k1.15/scenario.toml).
     /// The parse of `src/study/presets/repose_reference.toml`.
     pub fn reference() -> Self {
         embedded_repose(REPOSE_REFERENCE_TOML).preset

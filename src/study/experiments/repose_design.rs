@@ -1513,7 +1513,7 @@ mod tests {
     fn verification_id_is_the_fnv_hash_of_the_exact_factors() {
         // Pinned, so that the record name of a verification is the same on every machine; the
         // value is FNV-1a of the text after `table9 ` on the table9 line of
-        // validation/repose_quick/runs/inputs.txt (the factors' Debug text), computed
+        // validation/reference/repose_quick/runs/inputs.txt (the factors' Debug text), computed
         // independently in Python.
         let table9 = table9_run().factors;
         assert_eq!(verification_id(&table9), "verify-a58f1b8075addd94");
