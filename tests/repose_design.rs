@@ -1,14 +1,16 @@
-//! The paper's 46 design runs as sandfish runs them (`experiments::repose_design`): every factor
-//! of every run in SI units and inside Table 4's range. (A first version read Table 5's shear
-//! modulus, stored in Pa in `paper_data/`, as MPa: the PB runs were simulated at G × 10⁶, a time
-//! step 1000× shorter, and never finished; this test fails on that.)
+//! The paper's 46 design runs as sandfish runs them (`study::repose_design`): every factor of
+//! every run in SI units and inside Table 4's range. (Table 5's shear modulus is stored in Pa in
+//! `paper_data/`; read as MPa, the PB runs would be simulated at G × 10⁶, with a time step 1000×
+//! shorter, and never finish: this test fails on that.)
 
 use sandfish::study::experiments::repose::{ReposeFactors, ReposePreset};
-use sandfish::study::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, MAX_SEEDS, ReplicatePackings, RunnerOptions, SeedSubset,
-    calibrate, design_tasks, paper_design, table9_run,
-};
 use sandfish::study::paper::calibration_tables::table4_factor_levels;
+use sandfish::study::repose_design::calibrate::calibrate;
+use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
+use sandfish::study::repose_design::reading::DesignReading;
+use sandfish::study::repose_design::run_list::{paper_design, table9_run};
+use sandfish::study::repose_design::runner::RunnerOptions;
+use sandfish::study::repose_design::tasks::{MAX_SEEDS, design_tasks};
 
 #[test]
 fn every_design_run_lies_inside_table4_in_si_units() {
@@ -49,7 +51,7 @@ fn table5_run1_is_read_in_si() {
 #[test]
 fn a_results_folder_refuses_runs_from_other_inputs() {
     use sandfish::study::experiments::repose::ReposePreset;
-    use sandfish::study::experiments::repose_design::{RunnerOptions, run_design};
+    use sandfish::study::repose_design::runner::run_design;
     let dir = std::env::temp_dir().join(format!("sandfish_inputs_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let options = RunnerOptions {
@@ -86,8 +88,7 @@ fn config(seeds: u64, seed_subset: SeedSubset, only_runs: Option<&[&str]>) -> Ca
             progress: false,
         },
         verify_seeds: 0,
-        surface_energy_factor: 1.0,
-        friction_reading: FrictionReading::AsPrinted,
+        readings: vec![DesignReading::AsPrinted],
         replicate_packings: ReplicatePackings::Shared,
     }
 }
@@ -113,7 +114,7 @@ fn table8_centre_points_are_five_identical_inputs() {
     assert_eq!(centre, ["bbd02", "bbd12", "bbd16", "bbd20", "bbd29"]);
 }
 
-fn design_run(id: &str) -> sandfish::study::experiments::repose_design::DesignRun {
+fn design_run(id: &str) -> sandfish::study::repose_design::run_list::DesignRun {
     paper_design()
         .unwrap()
         .into_iter()
@@ -226,7 +227,7 @@ fn unknown_run_ids_and_bad_factors_are_refused_before_any_simulation() {
         );
     }
     let mut cfg = config(1, SeedSubset::All, None);
-    cfg.surface_energy_factor = -1.0;
+    cfg.readings = vec![DesignReading::SurfaceEnergyScaled(-1.0)];
     let message = calibrate(&cfg).unwrap_err().to_string();
     assert!(message.contains("surface_energy_factor"), "{message}");
 }
@@ -241,11 +242,11 @@ fn friction_readings_exchange_the_named_columns_only() {
         (printed.static_friction_pp, printed.rolling_friction_pp),
         (1.2, 0.1)
     );
-    cfg.friction_reading = FrictionReading::SwappedParticleParticle;
+    cfg.readings = vec![DesignReading::friction_from_name("swapped-pp").unwrap()];
     let pp = factors(&cfg);
     assert_eq!((pp.static_friction_pp, pp.rolling_friction_pp), (0.1, 1.2));
     assert_eq!((pp.static_friction_pw, pp.rolling_friction_pw), (1.2, 0.7));
-    cfg.friction_reading = FrictionReading::SwappedBoth;
+    cfg.readings = vec![DesignReading::friction_from_name("swapped-all").unwrap()];
     let all = factors(&cfg);
     assert_eq!(
         (all.static_friction_pw, all.rolling_friction_pw),
@@ -263,21 +264,21 @@ fn friction_readings_exchange_the_named_columns_only() {
         "nothing else changes"
     );
     assert!(
-        FrictionReading::from_name("swapped")
+        DesignReading::friction_from_name("swapped")
             .unwrap_err()
             .to_string()
             .contains("friction_reading")
     );
 }
 
-/// The paper's analysis re-done on a set of angles (`repose_recalibration::recalibrate`), fed
+/// The paper's analysis re-done on a set of angles (`repose_design::recalibration::recalibrate`), fed
 /// the paper's own 46 angles, is the paper's chain: Table 6's effects, run 4 of Table 7 as the
 /// closest to 53°, eq. (5) as refitted from Table 8, and a 53° setting inside the cube.
 #[test]
 fn recalibration_of_the_papers_own_angles_is_the_papers_chain() {
     use sandfish::study::calibration::paper_chain;
-    use sandfish::study::experiments::repose_design::RunSummary;
-    use sandfish::study::experiments::repose_recalibration::recalibrate;
+    use sandfish::study::repose_design::recalibration::recalibrate;
+    use sandfish::study::repose_design::summary::RunSummary;
     // Each run at its own packing seed, as EDEM's random fills were.
     let summaries: Vec<RunSummary> = paper_design()
         .unwrap()

@@ -1,14 +1,14 @@
 //! Determinism of the repose test, as the reference output for other engines needs it: the same
 //! run and seed give the same bits, and `calibrate`'s records do not depend on how many runs go
 //! at once or on whether a finished run is read back instead of recomputed
-//! (`experiments::repose`, `experiments::repose_design`; docs/repose.md, "Simulation set-up").
+//! (`experiments::repose`, `repose_design`; docs/repose.md, "Simulation set-up").
 //! The runs are a small version of the quick scale (a 30 mm tube filled 30 mm high at solid
 //! fraction 0.32, ≈ 120 spheres, 0.1 s of rest at most), so the file takes seconds.
 
 use sandfish::study::experiments::repose::{ReposePreset, ReposeRun, run_repose};
-use sandfish::study::experiments::repose_design::{
-    DesignRun, RunRecord, RunnerOptions, paper_design, run_design,
-};
+use sandfish::study::repose_design::run_list::{DesignRun, paper_design};
+use sandfish::study::repose_design::run_record::RunRecord;
+use sandfish::study::repose_design::runner::{RunnerOptions, run_design};
 
 /// The quick scale in a smaller tube (the random fill of so narrow a tube does not reach the
 /// quick scale's 0.38), with a short rest phase.

@@ -11,7 +11,8 @@
 //! three pooled seed-to-seed standard deviations, computed below from the pinned seeds.
 
 use sandfish::study::experiments::repose::ReposePreset;
-use sandfish::study::experiments::repose_design::{RunRecord, paper_design, run_one, table9_run};
+use sandfish::study::repose_design::run_list::{paper_design, table9_run};
+use sandfish::study::repose_design::run_record::{RunRecord, run_one};
 
 /// What seeds 1, 2, 3 of a run gave at quick scale.
 #[derive(Clone, Copy)]

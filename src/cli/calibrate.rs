@@ -5,10 +5,11 @@ use clap::Args;
 use sandfish::engine::io::write_atomically;
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
 use sandfish::study::experiments::repose::ReposePreset;
-use sandfish::study::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
-    parity_plot, results_csv,
-};
+use sandfish::study::repose_design::calibrate::calibrate;
+use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
+use sandfish::study::repose_design::reading::DesignReading;
+use sandfish::study::repose_design::results_table::{parity_plot, results_csv};
+use sandfish::study::repose_design::runner::RunnerOptions;
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
 
@@ -82,7 +83,10 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         "table9" => SeedSubset::Table9,
         list => SeedSubset::Listed(list.split(',').map(|id| id.trim().to_string()).collect()),
     };
-    let friction_reading = FrictionReading::from_name(&args.friction_reading)?;
+    let readings = vec![
+        DesignReading::SurfaceEnergyScaled(args.surface_energy_factor),
+        DesignReading::friction_from_name(&args.friction_reading)?,
+    ];
     let replicate_packings = ReplicatePackings::from_name(&args.replicate_packings)?;
     let (preset, source) = match &args.scenario {
         Some(path) => (
@@ -110,8 +114,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         } else {
             args.verify_seeds.unwrap_or(args.seeds)
         },
-        surface_energy_factor: args.surface_energy_factor,
-        friction_reading,
+        readings,
         replicate_packings,
     })?;
     let md = format!(

@@ -2,8 +2,6 @@
 //!
 //! - [`repose`]: the lifting-cylinder angle-of-repose test (§3.2.1, Figures 6–7).
 //! - [`repose_rest`]: when the pile is at rest after the lift (the criterion's measures).
-//! - [`repose_design`]: the paper's 46 calibration runs through that test, run concurrently.
-//! - [`repose_recalibration`]: the paper's PB / steepest-ascent / BBD / inverse chain on those angles.
 //! - [`soil_bin`], [`tool_run`], [`wedge`], [`swing`], [`study`], [`presets`]: a settled soil bin,
 //!   a tool or body moving through it (Figures 8, 10, Table 11), and the analysis of what it felt.
 //! - [`experiment_files`]: the TOML files of the repose and tools presets (the built-in scales).
@@ -11,8 +9,6 @@
 pub mod experiment_files;
 pub mod presets;
 pub mod repose;
-pub mod repose_design;
-pub mod repose_recalibration;
 pub mod repose_rest;
 pub mod soil_bin;
 pub mod study;

@@ -6,10 +6,11 @@
 use super::Section;
 use crate::Result;
 use crate::study::experiments::repose::ReposePreset;
-use crate::study::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
-    parity_plot, results_csv,
-};
+use crate::study::repose_design::calibrate::calibrate;
+use crate::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
+use crate::study::repose_design::reading::DesignReading;
+use crate::study::repose_design::results_table::{parity_plot, results_csv};
+use crate::study::repose_design::runner::RunnerOptions;
 
 /// Packing seeds of the Table 9 set in the report (the other runs: seed 1).
 pub const REPORT_SEEDS: u64 = 3;
@@ -30,8 +31,7 @@ pub fn section() -> Result<Section> {
             progress: true,
         },
         verify_seeds: REPORT_SEEDS,
-        surface_energy_factor: 1.0,
-        friction_reading: FrictionReading::AsPrinted,
+        readings: vec![DesignReading::AsPrinted],
         replicate_packings: ReplicatePackings::Shared,
     })?;
     let mut md = format!(
