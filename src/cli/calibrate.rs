@@ -5,7 +5,7 @@ use clap::Args;
 use sandfish::engine::io::write_atomically;
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
 use sandfish::study::experiments::repose::ReposePreset;
-use sandfish::study::repose_design::calibrate::calibrate;
+use sandfish::study::repose_design::calibrate::{CalibrateOutcome, calibrate};
 use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
 use sandfish::study::repose_design::reading::DesignReading;
 use sandfish::study::repose_design::results_table::{parity_plot, results_csv};
@@ -117,7 +117,38 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         readings,
         replicate_packings,
     })?;
-    let md = format!(
+    let md = summary_markdown(
+        &args,
+        &source,
+        &preset,
+        &outcome,
+        started.elapsed().as_secs_f64(),
+    );
+    write_atomically(
+        &args.out.join("results.csv"),
+        results_csv(&outcome.summaries).as_bytes(),
+    )?;
+    write_atomically(
+        &args.out.join("parity.svg"),
+        parity_plot(&outcome.summaries, &preset.name)
+            .to_svg()
+            .as_bytes(),
+    )?;
+    write_atomically(&args.out.join("summary.md"), md.as_bytes())?;
+    println!("{md}");
+    Ok(())
+}
+
+/// `summary.md`: the command line that made it, the run count and wall times, and the outcome's
+/// markdown.
+fn summary_markdown(
+    args: &CalibrateArgs,
+    source: &str,
+    preset: &ReposePreset,
+    outcome: &CalibrateOutcome,
+    elapsed_s: f64,
+) -> String {
+    format!(
         "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{}{} --jobs {} \
          --surface-energy-factor {} --friction-reading {} --replicate-packings {}\n\n\
          Runs: {} simulations, {:.0} s of wall time summed over their own clocks (recorded in \
@@ -141,20 +172,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         outcome.records.len(),
         outcome.records.iter().map(|r| r.wall_s).sum::<f64>(),
         args.out.display(),
-        started.elapsed().as_secs_f64(),
-        outcome.markdown(&preset)
-    );
-    write_atomically(
-        &args.out.join("results.csv"),
-        results_csv(&outcome.summaries).as_bytes(),
-    )?;
-    write_atomically(
-        &args.out.join("parity.svg"),
-        parity_plot(&outcome.summaries, &preset.name)
-            .to_svg()
-            .as_bytes(),
-    )?;
-    write_atomically(&args.out.join("summary.md"), md.as_bytes())?;
-    println!("{md}");
-    Ok(())
+        elapsed_s,
+        outcome.markdown(preset)
+    )
 }

@@ -136,48 +136,24 @@ pub fn inverse_solutions(
             "grid_levels >= 2 and max_solutions >= 1",
         ));
     }
-    let to_actual = |coded: &[f64]| -> Vec<f64> {
-        coded
-            .iter()
-            .zip(ranges)
-            .map(|(&c, r)| r.to_actual(c))
-            .collect()
-    };
     let levels = search.grid_levels;
     let n_starts = levels.pow(k as u32);
     let mut candidates = Vec::new();
     for index in 0..n_starts {
-        let mut coded: Vec<f64> = (0..k)
+        let start: Vec<f64> = (0..k)
             .map(|i| {
                 let l = (index / levels.pow(i as u32)) % levels;
                 -1.0 + 2.0 * l as f64 / (levels - 1) as f64
             })
             .collect();
-        for _ in 0..search.max_iterations {
-            let actual = to_actual(&coded);
-            let residual = surface.predict(&actual) - desirability.target;
-            // Chain rule: ∂ŷ/∂x_coded = ∂ŷ/∂x_actual · half_range.
-            let grad: Vec<f64> = surface
-                .gradient(&actual)
-                .iter()
-                .zip(ranges)
-                .map(|(g, r)| g * r.half_range())
-                .collect();
-            let g2: f64 = grad.iter().map(|g| g * g).sum();
-            if residual.abs() <= 1e-12 * desirability.target.abs().max(1.0) || g2 == 0.0 {
-                break;
-            }
-            for (c, g) in coded.iter_mut().zip(&grad) {
-                *c = (*c - residual * g / g2).clamp(-1.0, 1.0);
-            }
-        }
-        let solution = evaluate_setting(surface, ranges, desirability, &to_actual(&coded));
+        let coded = newton_to_target(surface, ranges, desirability, search, start);
+        let solution = evaluate_setting(surface, ranges, desirability, &to_actual(ranges, &coded));
         if solution.desirability > 0.0 {
             candidates.push(solution);
         }
     }
-    let key = |s: &InverseSolution| (s.desirability * 1e6).round();
     candidates.sort_by(|a, b| {
+        let key = |s: &InverseSolution| (s.desirability * 1e6).round();
         key(b)
             .total_cmp(&key(a))
             .then(a.distance_from_centre.total_cmp(&b.distance_from_centre))
@@ -190,6 +166,51 @@ pub fn inverse_solutions(
                     .unwrap_or(std::cmp::Ordering::Equal)
             })
     });
+    Ok(separated(candidates, search))
+}
+
+/// The actual units of a coded setting.
+fn to_actual(ranges: &[FactorRange], coded: &[f64]) -> Vec<f64> {
+    coded
+        .iter()
+        .zip(ranges)
+        .map(|(&c, r)| r.to_actual(c))
+        .collect()
+}
+
+/// Minimum-norm Newton steps from the coded setting `coded` toward ŷ = target, each clamped to
+/// the cube, until the residual vanishes, the gradient does, or `search.max_iterations`.
+fn newton_to_target(
+    surface: &ResponseSurface,
+    ranges: &[FactorRange],
+    desirability: &TargetDesirability,
+    search: &InverseSearch,
+    mut coded: Vec<f64>,
+) -> Vec<f64> {
+    for _ in 0..search.max_iterations {
+        let actual = to_actual(ranges, &coded);
+        let residual = surface.predict(&actual) - desirability.target;
+        // Chain rule: ∂ŷ/∂x_coded = ∂ŷ/∂x_actual · half_range.
+        let grad: Vec<f64> = surface
+            .gradient(&actual)
+            .iter()
+            .zip(ranges)
+            .map(|(g, r)| g * r.half_range())
+            .collect();
+        let g2: f64 = grad.iter().map(|g| g * g).sum();
+        if residual.abs() <= 1e-12 * desirability.target.abs().max(1.0) || g2 == 0.0 {
+            break;
+        }
+        for (c, g) in coded.iter_mut().zip(&grad) {
+            *c = (*c - residual * g / g2).clamp(-1.0, 1.0);
+        }
+    }
+    coded
+}
+
+/// The sorted `candidates` kept best first, each at least `search.min_separation` (coded) from
+/// every one kept before it, at most `search.max_solutions`.
+fn separated(candidates: Vec<InverseSolution>, search: &InverseSearch) -> Vec<InverseSolution> {
     let mut kept: Vec<InverseSolution> = Vec::new();
     for c in candidates {
         if kept.len() == search.max_solutions {
@@ -208,5 +229,5 @@ pub fn inverse_solutions(
             kept.push(c);
         }
     }
-    Ok(kept)
+    kept
 }

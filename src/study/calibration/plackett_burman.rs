@@ -152,35 +152,7 @@ pub fn analyze_screening(
     responses: &[f64],
     dummy: &[bool],
 ) -> Result<ScreeningAnalysis> {
-    let k = design_width(coded)?;
-    let n = coded.len();
-    if names.len() != k || dummy.len() != k {
-        return Err(SandfishError::invalid(
-            "plackett_burman.names",
-            format!("{} names, {} dummy flags", names.len(), dummy.len()),
-            format!("one per column ({k})"),
-        ));
-    }
-    if responses.len() != n {
-        return Err(SandfishError::invalid(
-            "plackett_burman.responses",
-            responses.len(),
-            format!("one per run ({n})"),
-        ));
-    }
-    if let Some((i, j)) = coded
-        .iter()
-        .enumerate()
-        .flat_map(|(i, row)| row.iter().enumerate().map(move |(j, &v)| (i, j, v)))
-        .find(|&(_, _, v)| v != 1.0 && v != -1.0)
-        .map(|(i, j, _)| (i, j))
-    {
-        return Err(SandfishError::invalid(
-            format!("plackett_burman.coded[{i}][{j}]"),
-            coded[i][j],
-            "+1 or -1",
-        ));
-    }
+    let (k, n) = check_screening_data(names, coded, responses, dummy)?;
     let nf = n as f64;
     let mean = responses.iter().sum::<f64>() / nf;
     let total_sum_of_squares: f64 = responses.iter().map(|y| (y - mean).powi(2)).sum();
@@ -227,6 +199,46 @@ pub fn analyze_screening(
         total_sum_of_squares,
         dummy_mean_square,
     })
+}
+
+/// The (columns, runs) of a screening design, after checking one name and dummy flag per
+/// column, one response per run and coded levels of ±1 only.
+fn check_screening_data(
+    names: &[&str],
+    coded: &[Vec<f64>],
+    responses: &[f64],
+    dummy: &[bool],
+) -> Result<(usize, usize)> {
+    let k = design_width(coded)?;
+    let n = coded.len();
+    if names.len() != k || dummy.len() != k {
+        return Err(SandfishError::invalid(
+            "plackett_burman.names",
+            format!("{} names, {} dummy flags", names.len(), dummy.len()),
+            format!("one per column ({k})"),
+        ));
+    }
+    if responses.len() != n {
+        return Err(SandfishError::invalid(
+            "plackett_burman.responses",
+            responses.len(),
+            format!("one per run ({n})"),
+        ));
+    }
+    if let Some((i, j)) = coded
+        .iter()
+        .enumerate()
+        .flat_map(|(i, row)| row.iter().enumerate().map(move |(j, &v)| (i, j, v)))
+        .find(|&(_, _, v)| v != 1.0 && v != -1.0)
+        .map(|(i, j, _)| (i, j))
+    {
+        return Err(SandfishError::invalid(
+            format!("plackett_burman.coded[{i}][{j}]"),
+            coded[i][j],
+            "+1 or -1",
+        ));
+    }
+    Ok((k, n))
 }
 
 /// Number of columns of a rectangular, non-empty design.

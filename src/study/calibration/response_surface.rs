@@ -169,29 +169,7 @@ pub struct LeastSquares {
 /// (`faer`, sequential) of the column-scaled matrix (each column divided by its 2-norm, which leaves the solution
 /// unchanged and makes the rank test scale-free). Errors on n < p or a rank-deficient matrix.
 pub fn least_squares(x: &[Vec<f64>], y: &[f64]) -> Result<LeastSquares> {
-    let p = crate::study::calibration::plackett_burman::design_width(x)?;
-    let n = x.len();
-    if y.len() != n {
-        return Err(SandfishError::invalid(
-            "least_squares.responses",
-            y.len(),
-            format!("one per run ({n})"),
-        ));
-    }
-    if n < p {
-        return Err(SandfishError::invalid(
-            "least_squares.runs",
-            n,
-            format!("at least as many runs as terms ({p})"),
-        ));
-    }
-    if let Some(v) = x.iter().flatten().chain(y).find(|v| !v.is_finite()) {
-        return Err(SandfishError::invalid(
-            "least_squares.data",
-            v,
-            "finite numbers",
-        ));
-    }
+    let p = check_least_squares_data(x, y)?;
     let scale: Vec<f64> = (0..p)
         .map(|j| x.iter().map(|r| r[j] * r[j]).sum::<f64>().sqrt())
         .collect();
@@ -200,58 +178,8 @@ pub fn least_squares(x: &[Vec<f64>], y: &[f64]) -> Result<LeastSquares> {
             message: format!("model column {j} is identically zero"),
         });
     }
-    // Householder QR of the scaled matrix, sequential (`Par::Seq`) so the bits do not depend on
-    // the number of threads: the Householder basis ends up below the diagonal, R on and above it.
-    let mut qr = Mat::from_fn(n, p, |i, j| x[i][j] / scale[j]);
-    let block_size = factor::recommended_block_size::<f64>(n, p);
-    let mut mem = MemBuffer::new(StackReq::any_of(&[
-        factor::qr_in_place_scratch::<f64>(n, p, block_size, Par::Seq, Default::default()),
-        householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
-            n, block_size, 1,
-        ),
-        householder::apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(
-            n, block_size, p,
-        ),
-    ]));
-    let mut stack = MemStack::new(&mut mem);
-    let mut householder_factor = Mat::zeros(block_size, p);
-    factor::qr_in_place(
-        qr.as_mut(),
-        householder_factor.as_mut(),
-        Par::Seq,
-        stack.rb_mut(),
-        Default::default(),
-    );
-    let r = qr.as_ref();
-    // Rank test: a diagonal entry of R below 1e-10 of the largest means a column is (to
-    // round-off, ~1e-16 relative) a combination of the others — the design cannot separate them.
-    let rmax = (0..p).map(|j| r[(j, j)].abs()).fold(0.0, f64::max);
-    if let Some(j) = (0..p).find(|&j| r[(j, j)].abs() <= 1e-10 * rmax) {
-        return Err(SandfishError::Numerical {
-            message: format!(
-                "model matrix is rank deficient at column {j}: the design cannot estimate every term"
-            ),
-        });
-    }
-    // Qᵀy, and the thin Q (Q applied to the first p columns of the identity) for the leverages.
-    let mut qty = Mat::from_fn(n, 1, |i, _| y[i]);
-    householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
-        r,
-        householder_factor.as_ref(),
-        Conj::Yes,
-        qty.as_mut(),
-        Par::Seq,
-        stack.rb_mut(),
-    );
-    let mut q = Mat::from_fn(n, p, |i, j| if i == j { 1.0 } else { 0.0 });
-    householder::apply_block_householder_sequence_on_the_left_in_place_with_conj(
-        r,
-        householder_factor.as_ref(),
-        Conj::No,
-        q.as_mut(),
-        Par::Seq,
-        stack.rb_mut(),
-    );
+    let ScaledQr { qr, qty, q } = ScaledQr::new(x, y, &scale)?;
+    let (n, r) = (x.len(), qr.as_ref());
     let leverages = (0..n)
         .map(|i| (0..p).map(|j| q[(i, j)] * q[(i, j)]).sum())
         .collect();
@@ -293,6 +221,105 @@ pub fn least_squares(x: &[Vec<f64>], y: &[f64]) -> Result<LeastSquares> {
         leverages,
         inverse_gram_diagonal,
     })
+}
+
+/// The number of terms p of `x`, after checking one finite response per run, finite entries and
+/// at least as many runs as terms.
+fn check_least_squares_data(x: &[Vec<f64>], y: &[f64]) -> Result<usize> {
+    let p = crate::study::calibration::plackett_burman::design_width(x)?;
+    let n = x.len();
+    if y.len() != n {
+        return Err(SandfishError::invalid(
+            "least_squares.responses",
+            y.len(),
+            format!("one per run ({n})"),
+        ));
+    }
+    if n < p {
+        return Err(SandfishError::invalid(
+            "least_squares.runs",
+            n,
+            format!("at least as many runs as terms ({p})"),
+        ));
+    }
+    if let Some(v) = x.iter().flatten().chain(y).find(|v| !v.is_finite()) {
+        return Err(SandfishError::invalid(
+            "least_squares.data",
+            v,
+            "finite numbers",
+        ));
+    }
+    Ok(p)
+}
+
+/// The Householder QR of the column-scaled model matrix Xs = X·S⁻¹ and what the solution needs
+/// from it.
+struct ScaledQr {
+    /// R on and above the diagonal (the Householder basis below it).
+    qr: Mat<f64>,
+    /// Qᵀy (n × 1).
+    qty: Mat<f64>,
+    /// The thin Q (n × p): Q applied to the first p columns of the identity.
+    q: Mat<f64>,
+}
+
+impl ScaledQr {
+    /// Factors X·S⁻¹ (`scale` the column norms) sequentially (`Par::Seq`), so that the bits do
+    /// not depend on the number of threads; errors if R is rank deficient.
+    fn new(x: &[Vec<f64>], y: &[f64], scale: &[f64]) -> Result<Self> {
+        let (n, p) = (x.len(), scale.len());
+        let mut qr = Mat::from_fn(n, p, |i, j| x[i][j] / scale[j]);
+        let block_size = factor::recommended_block_size::<f64>(n, p);
+        let mut mem = MemBuffer::new(StackReq::any_of(&[
+            factor::qr_in_place_scratch::<f64>(n, p, block_size, Par::Seq, Default::default()),
+            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
+                f64,
+            >(n, block_size, 1),
+            householder::apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(
+                n, block_size, p,
+            ),
+        ]));
+        let mut stack = MemStack::new(&mut mem);
+        let mut householder_factor = Mat::zeros(block_size, p);
+        factor::qr_in_place(
+            qr.as_mut(),
+            householder_factor.as_mut(),
+            Par::Seq,
+            stack.rb_mut(),
+            Default::default(),
+        );
+        let r = qr.as_ref();
+        // Rank test: a diagonal entry of R below 1e-10 of the largest means a column is (to
+        // round-off, ~1e-16 relative) a combination of the others — the design cannot separate
+        // them.
+        let rmax = (0..p).map(|j| r[(j, j)].abs()).fold(0.0, f64::max);
+        if let Some(j) = (0..p).find(|&j| r[(j, j)].abs() <= 1e-10 * rmax) {
+            return Err(SandfishError::Numerical {
+                message: format!(
+                    "model matrix is rank deficient at column {j}: the design cannot estimate every term"
+                ),
+            });
+        }
+        let mut qty = Mat::from_fn(n, 1, |i, _| y[i]);
+        householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+            r,
+            householder_factor.as_ref(),
+            Conj::Yes,
+            qty.as_mut(),
+            Par::Seq,
+            stack.rb_mut(),
+        );
+        let mut q = Mat::from_fn(n, p, |i, j| if i == j { 1.0 } else { 0.0 });
+        householder::apply_block_householder_sequence_on_the_left_in_place_with_conj(
+            r,
+            householder_factor.as_ref(),
+            Conj::No,
+            q.as_mut(),
+            Par::Seq,
+            stack.rb_mut(),
+        );
+        Ok(Self { qr, qty, q })
+    }
 }
 
 /// Model matrix of `terms` at the points `x` (`result[run][term]`).

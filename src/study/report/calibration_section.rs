@@ -6,7 +6,7 @@ use super::Section;
 use crate::Result;
 use crate::engine::io::markdown_table;
 use crate::study::calibration::inverse::{
-    InverseSearch, TargetDesirability, evaluate_setting, inverse_solutions,
+    InverseSearch, InverseSolution, TargetDesirability, evaluate_setting, inverse_solutions,
 };
 use crate::study::calibration::paper_chain as chain;
 use crate::study::calibration::steepest_ascent::relative_error_percent;
@@ -26,8 +26,21 @@ fn csv_text(header: &str, rows: &[Vec<String>]) -> String {
 pub fn section() -> Result<Section> {
     let mut md = String::new();
     let mut files = Vec::new();
+    table6(&mut md, &mut files)?;
+    table7(&mut md, &mut files)?;
+    eq5_refit(&mut md, &mut files)?;
+    eq5_statistics(&mut md, &mut files)?;
+    inverse_calibration(&mut md, &mut files)?;
+    Ok(Section {
+        title: "Calibration by angle of repose (Tables 5–9, eq. 5)".to_string(),
+        markdown: md,
+        files,
+    })
+}
 
-    // Table 6 from Table 5.
+/// Table 6 recomputed from Table 5 beside the printed effects, sums of squares, contributions
+/// and ranks.
+fn table6(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let screening = chain::recompute_table6()?;
     let printed6 = table6_pb_significance()?;
     let mut rows = Vec::new();
@@ -99,8 +112,12 @@ pub fn section() -> Result<Section> {
             &csv,
         ),
     ));
+    Ok(())
+}
 
-    // Table 7.
+/// Table 7's steepest-ascent path regenerated from Table 6's effects, and its relative errors
+/// against 53°.
+fn table7(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let path = chain::regenerate_table7_path()?;
     let t7 = table7_steepest_ascent()?;
     let mut rows = Vec::new();
@@ -153,8 +170,11 @@ pub fn section() -> Result<Section> {
             &csv,
         ),
     ));
+    Ok(())
+}
 
-    // Eq. (5) refit.
+/// Eq. (5) refitted to Table 8 beside the printed coefficients, also with F coded on 0.3/0.5.
+fn eq5_refit(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let fit = chain::refit_eq5()?;
     let paper = chain::paper_eq5()?;
     let recoded = chain::refit_with_f_recoded()?;
@@ -208,7 +228,11 @@ pub fn section() -> Result<Section> {
             &csv,
         ),
     ));
+    Ok(())
+}
 
+/// The ANOVA statistics of the refit beside the values printed under eq. (5).
+fn eq5_statistics(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let anova = chain::refit_anova()?;
     let stats = [
         ("R²", "r_squared", anova.r_squared),
@@ -256,8 +280,13 @@ pub fn section() -> Result<Section> {
         "eq5_statistics_recomputed.csv".to_string(),
         csv_text("statistic,recomputed,paper", &csv),
     ));
+    Ok(())
+}
 
-    // Inverse calibration.
+/// The 53° solutions on the refit and on the paper's eq. (5), and Table 9's setting on both.
+fn inverse_calibration(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
+    let fit = chain::refit_eq5()?;
+    let paper = chain::paper_eq5()?;
     let ranges = chain::bbd_ranges()?;
     let (_, y) = chain::table8_actual()?;
     let lo = y.iter().copied().fold(f64::INFINITY, f64::min);
@@ -265,32 +294,6 @@ pub fn section() -> Result<Section> {
     let d = TargetDesirability::new(lo, chain::TARGET_REPOSE_DEG, hi)?;
     let sols = inverse_solutions(&fit.surface, &ranges, &d, &InverseSearch::default())?;
     let s9 = chain::table9_setting()?;
-    let mut rows = Vec::new();
-    let mut csv = Vec::new();
-    let mut push = |name: String, s: &crate::study::calibration::inverse::InverseSolution| {
-        rows.push(vec![
-            name.clone(),
-            s.actual
-                .iter()
-                .map(|v| format!("{v:.4}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            format!("{:.3}", s.predicted),
-            format!("{:.4}", s.desirability),
-            format!("{:.3}", s.distance_from_centre),
-        ]);
-        let mut row = vec![name];
-        row.extend(s.actual.iter().map(|v| v.to_string()));
-        row.extend([
-            s.predicted.to_string(),
-            s.desirability.to_string(),
-            s.distance_from_centre.to_string(),
-        ]);
-        csv.push(row);
-    };
-    for (i, s) in sols.iter().enumerate() {
-        push(format!("refit solution {}", i + 1), s);
-    }
     let paper_sols = inverse_solutions(
         &paper,
         &ranges,
@@ -300,17 +303,28 @@ pub fn section() -> Result<Section> {
             ..InverseSearch::default()
         },
     )?;
-    for (i, s) in paper_sols.iter().enumerate() {
-        push(format!("paper eq. (5) solution {}", i + 1), s);
-    }
-    push(
+    let mut named: Vec<(String, InverseSolution)> = Vec::new();
+    named.extend(
+        sols.into_iter()
+            .enumerate()
+            .map(|(i, s)| (format!("refit solution {}", i + 1), s)),
+    );
+    named.extend(
+        paper_sols
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| (format!("paper eq. (5) solution {}", i + 1), s)),
+    );
+    named.push((
         "Table 9 on refit".into(),
-        &evaluate_setting(&fit.surface, &ranges, &d, &s9),
-    );
-    push(
+        evaluate_setting(&fit.surface, &ranges, &d, &s9),
+    ));
+    named.push((
         "Table 9 on paper eq. (5)".into(),
-        &evaluate_setting(&paper, &ranges, &d, &s9),
-    );
+        evaluate_setting(&paper, &ranges, &d, &s9),
+    ));
+    let rows: Vec<Vec<String>> = named.iter().map(|(n, s)| solution_row(n, s)).collect();
+    let csv: Vec<Vec<String>> = named.iter().map(|(n, s)| solution_csv_row(n, s)).collect();
     md.push_str(&format!(
         "### Inverse calibration to {}° (Derringer target desirability on [{lo}, {hi}], ties by coded distance from the centre)\n\n",
         chain::TARGET_REPOSE_DEG
@@ -336,10 +350,33 @@ pub fn section() -> Result<Section> {
             &csv,
         ),
     ));
+    Ok(())
+}
 
-    Ok(Section {
-        title: "Calibration by angle of repose (Tables 5–9, eq. 5)".to_string(),
-        markdown: md,
-        files,
-    })
+/// A named setting's markdown row: D, E, F, G, the predicted angle, desirability and coded
+/// distance from the centre.
+fn solution_row(name: &str, s: &InverseSolution) -> Vec<String> {
+    vec![
+        name.to_string(),
+        s.actual
+            .iter()
+            .map(|v| format!("{v:.4}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        format!("{:.3}", s.predicted),
+        format!("{:.4}", s.desirability),
+        format!("{:.3}", s.distance_from_centre),
+    ]
+}
+
+/// The same row at full precision for the CSV file.
+fn solution_csv_row(name: &str, s: &InverseSolution) -> Vec<String> {
+    let mut row = vec![name.to_string()];
+    row.extend(s.actual.iter().map(|v| v.to_string()));
+    row.extend([
+        s.predicted.to_string(),
+        s.desirability.to_string(),
+        s.distance_from_centre.to_string(),
+    ]);
+    row
 }

@@ -38,8 +38,22 @@ fn csv_text(header: &str, rows: &[Vec<String>]) -> String {
 pub fn section() -> Result<Section> {
     let mut md = String::new();
     let mut files = Vec::new();
+    table1(&mut md, &mut files)?;
+    table2(&mut md, &mut files)?;
+    table3(&mut md, &mut files)?;
+    let (md_w, csv_w) = wedge_theory_tables()?;
+    md.push_str(&md_w);
+    files.push(("wedge_theory.csv".to_string(), csv_w));
+    Ok(Section {
+        title: "Soil tests and wedge theory".to_string(),
+        markdown: md,
+        files,
+    })
+}
 
-    // Table 1, eq. (3).
+/// Table 1 recomputed by eq. (3), ω0 = (m0/md − 1)·100 %, beside the printed moistures and the
+/// text's mean.
+fn table1(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let t1 = table1_moisture()?;
     let mut md_rows = Vec::new();
     let mut csv_rows = Vec::new();
@@ -101,8 +115,11 @@ pub fn section() -> Result<Section> {
             &csv_rows,
         ),
     ));
+    Ok(())
+}
 
-    // Table 2, eq. (4).
+/// Table 2 recomputed by eq. (4), ρ = m/V, beside the printed densities and the text's mean.
+fn table2(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let t2 = table2_density()?;
     let mut md_rows = Vec::new();
     let mut csv_rows = Vec::new();
@@ -164,8 +181,12 @@ pub fn section() -> Result<Section> {
             &csv_rows,
         ),
     ));
+    Ok(())
+}
 
-    // Table 3 from Figure 5c.
+/// Table 3 from the Figure 5c distribution by ISSS and USDA limits, the texture classes, and the
+/// DEM size mixture.
+fn table3(md: &mut String, files: &mut Vec<(String, String)>) -> Result<()> {
     let t3 = table3_texture()?;
     let bins = fig5c_particle_sizes()?;
     let isss = texture_fractions_from_distribution(&bins, ISSS_LIMITS)?;
@@ -235,17 +256,7 @@ pub fn section() -> Result<Section> {
             &csv_rows,
         ),
     ));
-
-    // Wedge theory, eqs (6)–(10).
-    let (md_w, csv_w) = wedge_theory_tables()?;
-    md.push_str(&md_w);
-    files.push(("wedge_theory.csv".to_string(), csv_w));
-
-    Ok(Section {
-        title: "Soil tests and wedge theory".to_string(),
-        markdown: md,
-        files,
-    })
+    Ok(())
 }
 
 fn pick_row(t3: &[crate::study::paper::soil_tables::TextureRow], class: &str) -> Result<f64> {

@@ -18,22 +18,7 @@ impl Recalibration {
         };
         let paper = chain::refit_anova()?;
         let printed = |name: &str| chain::paper_statistic(name).map(|v| format!("{v}"));
-        let no_pure_error = if self.replicates_share_packings {
-            "– (the centre-point replicates share packing seeds, so they are not independent \
-             repeats: `--replicate-packings distinct`)"
-        } else {
-            "– (no pure error: the centre-point replicates are identical)"
-        };
-        let lack_of_fit = |a: &ModelAnova| {
-            a.lack_of_fit
-                .as_ref()
-                .map_or(no_pure_error.to_string(), |l| {
-                    format!(
-                        "F({}, {}) = {:.2}, p = {:.3}",
-                        l.df_lack_of_fit, l.df_pure_error, l.f_value, l.p_value
-                    )
-                })
-        };
+        let lack_of_fit = |a: &ModelAnova| self.lack_of_fit_cell(a);
         let row = |name: &str, s: f64, p: f64, printed: String| {
             vec![
                 name.to_string(),
@@ -92,6 +77,24 @@ impl Recalibration {
             &rows,
         ));
         Ok(md)
+    }
+
+    /// The lack-of-fit cell of an ANOVA: its F test, or why there is no pure error.
+    fn lack_of_fit_cell(&self, a: &ModelAnova) -> String {
+        let no_pure_error = if self.replicates_share_packings {
+            "– (the centre-point replicates share packing seeds, so they are not independent \
+         repeats: `--replicate-packings distinct`)"
+        } else {
+            "– (no pure error: the centre-point replicates are identical)"
+        };
+        a.lack_of_fit
+            .as_ref()
+            .map_or(no_pure_error.to_string(), |l| {
+                format!(
+                    "F({}, {}) = {:.2}, p = {:.3}",
+                    l.df_lack_of_fit, l.df_pure_error, l.f_value, l.p_value
+                )
+            })
     }
 
     /// Table 6 side by side, or the paper's effects alone and why sandfish's are missing.
@@ -170,6 +173,16 @@ impl Recalibration {
     pub fn markdown(&self) -> Result<String> {
         let mut md = String::new();
         md.push_str(&self.screening_markdown());
+        md.push_str(&self.climbing_markdown()?);
+        md.push_str(&self.eq5_markdown()?);
+        md.push_str(&self.anova_markdown()?);
+        md.push_str(&self.solutions_markdown());
+        Ok(md)
+    }
+
+    /// Table 7: sandfish's angles on the paper's path and the run closest to 53°.
+    fn climbing_markdown(&self) -> Result<String> {
+        let mut md = String::new();
         md.push_str("\n**Steepest ascent (Table 7)**, sandfish's angles on the paper's path:\n\n");
         let paper7 = tables::table7_steepest_ascent()?;
         let rows: Vec<Vec<String>> = self
@@ -203,6 +216,12 @@ impl Recalibration {
             Some(run) => format!("\nClosest to 53°: run {run} (the paper: run 4).\n\n"),
             None => "\nNo climbing run has an angle (the paper: run 4 closest to 53°).\n\n".into(),
         });
+        Ok(md)
+    }
+
+    /// Eq. (5) refitted to sandfish's Box–Behnken angles beside the printed coefficients.
+    fn eq5_markdown(&self) -> Result<String> {
+        let mut md = String::new();
         md.push_str("**Eq. (5) refitted to sandfish's 29 Box–Behnken angles** (actual units) beside the paper's printed coefficients:\n\n");
         let paper = chain::paper_eq5()?;
         let labels = self.fit.surface.labels();
@@ -226,7 +245,12 @@ impl Recalibration {
             &["term", "sandfish", "paper eq. (5)"],
             &rows,
         ));
-        md.push_str(&self.anova_markdown()?);
+        Ok(md)
+    }
+
+    /// The 53° solutions on sandfish's surface.
+    fn solutions_markdown(&self) -> String {
+        let mut md = String::new();
         md.push_str("\n**Inverse calibration to 53°** on sandfish's surface (D, E, F, G; Table 9: 0.187, 0.54, 0.462, 0.355):\n\n");
         let rows: Vec<Vec<String>> = self
             .solutions
@@ -247,6 +271,6 @@ impl Recalibration {
             &["D / E / F / G", "predicted (°)", "desirability"],
             &rows,
         ));
-        Ok(md)
+        md
     }
 }

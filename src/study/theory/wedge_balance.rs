@@ -96,9 +96,9 @@ pub fn friction_angle_rad(friction_coefficient: f64) -> Result<f64> {
 pub const MIN_SLIP_ANGLE_RAD: f64 = 1e-9;
 
 /// Eq. (9): slip angle β = 90° − α − φ, rad. `Err` when α + φ ≥ 90° (β ≤ 0, or below
-/// [`MIN_SLIP_ANGLE_RAD`]): the resultant no longer
-/// points upward out of the soil, no element is lifted by sliding along the face and the soil is
-/// bulldozed ahead of the wedge instead — a regime this model does not describe.
+/// [`MIN_SLIP_ANGLE_RAD`]): the resultant does not point upward out of the soil, no element is
+/// lifted by sliding along the face and the soil is bulldozed ahead of the wedge instead — a
+/// regime this model does not describe.
 pub fn slip_angle_rad(wedge_angle_rad: f64, friction_angle_rad: f64) -> Result<f64> {
     let beta = FRAC_PI_2 - wedge_angle_rad - friction_angle_rad;
     if beta >= MIN_SLIP_ANGLE_RAD {
