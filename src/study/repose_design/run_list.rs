@@ -67,7 +67,7 @@ pub fn table9_run() -> DesignRun {
 
 /// The design's run ids in task order (Tables 5, 7, 8, then `table9`): what `--runs` and a
 /// listed seed subset accept.
-pub fn design_run_ids() -> Result<Vec<String>> {
+fn design_run_ids() -> Result<Vec<String>> {
     let mut ids: Vec<String> = paper_design()?.into_iter().map(|r| r.id).collect();
     ids.push(table9_run().id);
     Ok(ids)
