@@ -122,7 +122,7 @@ fn seed_offsets(
     }
 }
 
-/// For each run of `design`, how many earlier runs of the same table have bitwise-equal
+/// For each run of `design`, how many runs before it in the same table have bitwise-equal
 /// factors: 0 for a set's first occurrence, 1 for its first repeat, ...
 fn repeat_indices(design: &[DesignRun]) -> Vec<u64> {
     design
