@@ -5,10 +5,11 @@ use clap::Args;
 use sandfish::engine::io::write_atomically;
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
 use sandfish::study::experiments::repose::ReposePreset;
-use sandfish::study::experiments::repose_design::{
-    CalibrateConfig, FrictionReading, ReplicatePackings, RunnerOptions, SeedSubset, calibrate,
-    parity_plot, results_csv,
-};
+use sandfish::study::repose_design::calibrate::{CalibrateOutcome, calibrate};
+use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
+use sandfish::study::repose_design::reading::DesignReading;
+use sandfish::study::repose_design::results_table::{parity_plot, results_csv};
+use sandfish::study::repose_design::runner::RunnerOptions;
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
 
@@ -82,7 +83,10 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         "table9" => SeedSubset::Table9,
         list => SeedSubset::Listed(list.split(',').map(|id| id.trim().to_string()).collect()),
     };
-    let friction_reading = FrictionReading::from_name(&args.friction_reading)?;
+    let readings = vec![
+        DesignReading::SurfaceEnergyScaled(args.surface_energy_factor),
+        DesignReading::friction_from_name(&args.friction_reading)?,
+    ];
     let replicate_packings = ReplicatePackings::from_name(&args.replicate_packings)?;
     let (preset, source) = match &args.scenario {
         Some(path) => (
@@ -110,11 +114,41 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         } else {
             args.verify_seeds.unwrap_or(args.seeds)
         },
-        surface_energy_factor: args.surface_energy_factor,
-        friction_reading,
+        readings,
         replicate_packings,
     })?;
-    let md = format!(
+    let md = summary_markdown(
+        &args,
+        &source,
+        &preset,
+        &outcome,
+        started.elapsed().as_secs_f64(),
+    );
+    write_atomically(
+        &args.out.join("results.csv"),
+        results_csv(&outcome.summaries).as_bytes(),
+    )?;
+    write_atomically(
+        &args.out.join("parity.svg"),
+        parity_plot(&outcome.summaries, &preset.name)
+            .to_svg()
+            .as_bytes(),
+    )?;
+    write_atomically(&args.out.join("summary.md"), md.as_bytes())?;
+    println!("{md}");
+    Ok(())
+}
+
+/// `summary.md`: the command line that made it, the run count and wall times, and the outcome's
+/// markdown.
+fn summary_markdown(
+    args: &CalibrateArgs,
+    source: &str,
+    preset: &ReposePreset,
+    outcome: &CalibrateOutcome,
+    elapsed_s: f64,
+) -> String {
+    format!(
         "# sandfish calibrate --design paper {source} (preset `{}`) --seeds {} --seed-subset {}{}{} --jobs {} \
          --surface-energy-factor {} --friction-reading {} --replicate-packings {}\n\n\
          Runs: {} simulations, {:.0} s of wall time summed over their own clocks (recorded in \
@@ -138,20 +172,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         outcome.records.len(),
         outcome.records.iter().map(|r| r.wall_s).sum::<f64>(),
         args.out.display(),
-        started.elapsed().as_secs_f64(),
-        outcome.markdown(&preset)
-    );
-    write_atomically(
-        &args.out.join("results.csv"),
-        results_csv(&outcome.summaries).as_bytes(),
-    )?;
-    write_atomically(
-        &args.out.join("parity.svg"),
-        parity_plot(&outcome.summaries, &preset.name)
-            .to_svg()
-            .as_bytes(),
-    )?;
-    write_atomically(&args.out.join("summary.md"), md.as_bytes())?;
-    println!("{md}");
-    Ok(())
+        elapsed_s,
+        outcome.markdown(preset)
+    )
 }
