@@ -127,27 +127,15 @@ pub fn coarse_grain(
             "a finite factor > 0",
         ));
     }
-    // Exponents of k: (surface energy, moduli, time step, apparatus/velocity/duration).
-    let (gamma_exp, modulus_exp, dt_exp) = match rule {
-        CoarseGrainRule::FixedApparatus => (1.0, 0.0, 1.0),
-        CoarseGrainRule::GeometricSimilarity => (2.0, 1.0, 0.5),
-    };
-    let mut scaled = Vec::new();
-    let mut record = |name: String, before: f64, exponent: f64, reason: &'static str| -> f64 {
-        let after = before * k.powf(exponent);
-        scaled.push(ScaledQuantity {
-            name,
-            before,
-            after,
-            exponent,
-            reason,
-        });
-        after
+    let exponents = rule.exponents();
+    let mut scaled = ScaledQuantities {
+        k,
+        list: Vec::new(),
     };
     let distribution = params.distribution.with_diameters_scaled(k)?;
     for c_old in params.distribution.classes() {
         // Same product d·k as `with_diameters_scaled`, so the record matches the distribution.
-        record(
+        scaled.record(
             format!(
                 "diameter_m (class {} % by mass)",
                 100.0 * c_old.mass_fraction
@@ -157,62 +145,30 @@ pub fn coarse_grain(
             "the coarse-graining definition; mass fractions unchanged",
         );
     }
-    let gamma_reason = match rule {
-        CoarseGrainRule::FixedApparatus => {
-            "cohesive force 1.5πγR* ∝ k² like contact forces at fixed bulk stress: keeps c/(ρgH)"
-        }
-        CoarseGrainRule::GeometricSimilarity => {
-            "cohesive force ∝ γR ∝ k³ like the weight: keeps the Bond number F_c/(mg)"
-        }
-    };
-    let surface_energy_pp_j_m2 = record(
+    let surface_energy_pp_j_m2 = scaled.record(
         "surface_energy_pp_j_m2".into(),
         params.surface_energy_pp_j_m2,
-        gamma_exp,
-        gamma_reason,
+        exponents.surface_energy,
+        rule.surface_energy_reason(),
     );
-    let surface_energy_pw_j_m2 = record(
+    let surface_energy_pw_j_m2 = scaled.record(
         "surface_energy_pw_j_m2".into(),
         params.surface_energy_pw_j_m2,
-        gamma_exp,
-        gamma_reason,
+        exponents.surface_energy,
+        rule.surface_energy_reason(),
     );
-    let particle_shear_modulus_pa = record(
+    let particle_shear_modulus_pa = scaled.record(
         "particle_shear_modulus_pa".into(),
         params.particle_shear_modulus_pa,
-        modulus_exp,
-        match rule {
-            CoarseGrainRule::FixedApparatus => {
-                "relative overlap δ/R ∝ (F/(E*R²))^(2/3) already constant with F ∝ k²"
-            }
-            CoarseGrainRule::GeometricSimilarity => {
-                "keeps δ/R with F ∝ k³ and the JKR ratio γ/(E*R)"
-            }
-        },
+        exponents.modulus,
+        rule.modulus_reason(),
     );
-    let time_step_s = record(
+    let time_step_s = scaled.record(
         "time_step_s".into(),
         params.time_step_s,
-        dt_exp,
+        exponents.time_step,
         "Rayleigh time πR√(ρ/G)/(0.1631ν+0.8766) ∝ R/√G",
     );
-    let sqrt_k = k.sqrt();
-    let (length, velocity, duration, not_preserved) = match rule {
-        CoarseGrainRule::FixedApparatus => (
-            1.0,
-            1.0,
-            1.0,
-            "the grain Bond number F_c/(mg) (× 1/k) and the pile-to-particle size ratio H/d (× 1/k): \
-             surface grains are k times heavier relative to their cohesion and the slope is coarser",
-        ),
-        CoarseGrainRule::GeometricSimilarity => (
-            k,
-            sqrt_k,
-            sqrt_k,
-            "nothing within the model, but the apparatus is k times larger than the experiment's, \
-             and the contact durations are not those of real soil",
-        ),
-    };
     let out = CoarseGrainParams {
         distribution,
         surface_energy_pp_j_m2,
@@ -222,16 +178,116 @@ pub fn coarse_grain(
         rolling_friction_pw: params.rolling_friction_pw,
         time_step_s,
     };
+    let (apparatus_length_factor, velocity_factor, duration_factor) = rule.apparatus_factors(k);
     let rec = CoarseGrainRecord {
         k,
         rule,
-        scaled,
-        apparatus_length_factor: length,
-        velocity_factor: velocity,
-        duration_factor: duration,
-        not_preserved,
+        scaled: scaled.list,
+        apparatus_length_factor,
+        velocity_factor,
+        duration_factor,
+        not_preserved: rule.not_preserved(),
     };
     Ok((out, rec))
+}
+
+/// Exponents of k under one rule: a quantity q becomes q·k^exponent.
+struct ScalingExponents {
+    /// Surface energy γ (both pairs).
+    surface_energy: f64,
+    /// Shear and Young's moduli.
+    modulus: f64,
+    /// Integration time step.
+    time_step: f64,
+}
+
+impl CoarseGrainRule {
+    /// γ × k, moduli × 1, dt × k (fixed apparatus); γ × k², moduli × k, dt × √k (geometric).
+    fn exponents(self) -> ScalingExponents {
+        match self {
+            CoarseGrainRule::FixedApparatus => ScalingExponents {
+                surface_energy: 1.0,
+                modulus: 0.0,
+                time_step: 1.0,
+            },
+            CoarseGrainRule::GeometricSimilarity => ScalingExponents {
+                surface_energy: 2.0,
+                modulus: 1.0,
+                time_step: 0.5,
+            },
+        }
+    }
+
+    /// Factors for the caller's apparatus lengths, prescribed speeds and durations: 1, 1, 1
+    /// (fixed apparatus) or k, √k, √k (geometric similarity, Froude scaling).
+    fn apparatus_factors(self, k: f64) -> (f64, f64, f64) {
+        match self {
+            CoarseGrainRule::FixedApparatus => (1.0, 1.0, 1.0),
+            CoarseGrainRule::GeometricSimilarity => {
+                let sqrt_k = k.sqrt();
+                (k, sqrt_k, sqrt_k)
+            }
+        }
+    }
+
+    /// Why γ scales as it does under this rule.
+    fn surface_energy_reason(self) -> &'static str {
+        match self {
+            CoarseGrainRule::FixedApparatus => {
+                "cohesive force 1.5πγR* ∝ k² like contact forces at fixed bulk stress: keeps c/(ρgH)"
+            }
+            CoarseGrainRule::GeometricSimilarity => {
+                "cohesive force ∝ γR ∝ k³ like the weight: keeps the Bond number F_c/(mg)"
+            }
+        }
+    }
+
+    /// Why the moduli scale as they do under this rule.
+    fn modulus_reason(self) -> &'static str {
+        match self {
+            CoarseGrainRule::FixedApparatus => {
+                "relative overlap δ/R ∝ (F/(E*R²))^(2/3) already constant with F ∝ k²"
+            }
+            CoarseGrainRule::GeometricSimilarity => {
+                "keeps δ/R with F ∝ k³ and the JKR ratio γ/(E*R)"
+            }
+        }
+    }
+
+    /// The similarity this rule does not keep, in words.
+    fn not_preserved(self) -> &'static str {
+        match self {
+            CoarseGrainRule::FixedApparatus => {
+                "the grain Bond number F_c/(mg) (× 1/k) and the pile-to-particle size ratio H/d (× 1/k): \
+                 surface grains are k times heavier relative to their cohesion and the slope is coarser"
+            }
+            CoarseGrainRule::GeometricSimilarity => {
+                "nothing within the model, but the apparatus is k times larger than the experiment's, \
+                 and the contact durations are not those of real soil"
+            }
+        }
+    }
+}
+
+/// The lines of a [`CoarseGrainRecord`] as they are computed.
+struct ScaledQuantities {
+    k: f64,
+    list: Vec<ScaledQuantity>,
+}
+
+impl ScaledQuantities {
+    /// `before · k^exponent`, recorded with its name and reason.
+    fn record(&mut self, name: String, before: f64, exponent: f64, reason: &'static str) -> f64 {
+        let after = before * self.k.powf(exponent);
+        self.list.push(ScaledQuantity {
+            name,
+            before,
+            after,
+            exponent,
+            reason,
+        });
+        after
+    }
 }
 
 /// `x` rounded to 12 significant digits, so a table shows 0.009 for 3 × 0.003 m rather than
