@@ -131,10 +131,30 @@ pub fn sphere_mesh_contacts(
     scratch: &mut MeshContactScratch,
     out: &mut Vec<MeshContact>,
 ) {
+    let cands = &mut scratch.candidates;
+    gather_candidates(mesh, grid, sphere, max_gap, cands);
+    if cands.is_empty() {
+        return;
+    }
+    keep_closest_per_patch(cands);
+    for cand in cands.iter_mut() {
+        resolve(mesh, &sphere.centre, cand);
+    }
+    push_surviving_contacts(mesh, wall_velocity, sphere, cands, out);
+}
+
+/// Step 1: the closest point of every grid candidate triangle within reach R + `max_gap` of
+/// the centre, into `cands` (cleared first).
+fn gather_candidates(
+    mesh: &TriangleMesh,
+    grid: &TriangleGrid,
+    sphere: &SphereState,
+    max_gap: f64,
+    cands: &mut Vec<Candidate>,
+) {
     let c = sphere.centre;
     let reach = sphere.radius + max_gap;
     let reach_sq = reach * reach;
-    let cands = &mut scratch.candidates;
     cands.clear();
     for &t in grid.candidates(&c) {
         let [a, b, v2] = mesh.triangle_vertices(t as usize);
@@ -154,10 +174,10 @@ pub fn sphere_mesh_contacts(
             });
         }
     }
-    if cands.is_empty() {
-        return;
-    }
-    // Step 2: one candidate per patch, the closest (total order → deterministic).
+}
+
+/// Step 2: one candidate per patch, the closest (ties: lower triangle index), in patch order.
+fn keep_closest_per_patch(cands: &mut Vec<Candidate>) {
     cands.sort_unstable_by(|x, y| {
         (x.patch, x.distance_sq, x.triangle)
             .partial_cmp(&(y.patch, y.distance_sq, y.triangle))
@@ -172,51 +192,68 @@ pub fn sphere_mesh_contacts(
         }
     }
     cands.truncate(kept);
-    // Step 3/4: resolve against the patch plane or the feature.
-    for cand in cands.iter_mut() {
-        let tri = mesh.triangles()[cand.triangle as usize];
-        let edges = mesh.triangle_edges(cand.triangle as usize);
-        let feature = match cand.feature {
-            TriangleFeature::Face => ContactFeature::PatchPlane,
-            TriangleFeature::Edge(k) => {
-                let e = edges[k as usize];
-                if mesh.edges()[e as usize].flat {
-                    ContactFeature::PatchPlane
-                } else {
-                    ContactFeature::Edge(e)
-                }
+}
+
+/// Steps 3 and 4: the feature that resolves `cand`, and its distance and normal — against the
+/// patch plane (distance |n·c − d|, normal ±n) or from the feature point to the centre `c`.
+fn resolve(mesh: &TriangleMesh, c: &Vector3<f64>, cand: &mut Candidate) {
+    let feature = resolved_feature(mesh, cand);
+    cand.resolved = feature;
+    let (n, d) = mesh.patch_plane(cand.patch);
+    let to_centre = c - cand.point;
+    let dist = cand.distance_sq.sqrt();
+    match feature {
+        ContactFeature::PatchPlane => {
+            let signed = n.dot(c) - d;
+            cand.distance = signed.abs();
+            cand.normal = if signed >= 0.0 { n } else { -n };
+        }
+        _ if dist > 0.0 => {
+            cand.distance = dist;
+            cand.normal = to_centre / dist;
+        }
+        _ => {
+            // Centre exactly on the feature: fall back to the face normal.
+            cand.distance = 0.0;
+            cand.normal = mesh.normal(cand.triangle as usize);
+        }
+    }
+}
+
+/// The patch plane for a face point or a point on a flat edge or vertex; the real edge or
+/// vertex otherwise.
+fn resolved_feature(mesh: &TriangleMesh, cand: &Candidate) -> ContactFeature {
+    match cand.feature {
+        TriangleFeature::Face => ContactFeature::PatchPlane,
+        TriangleFeature::Edge(k) => {
+            let e = mesh.triangle_edges(cand.triangle as usize)[k as usize];
+            if mesh.edges()[e as usize].flat {
+                ContactFeature::PatchPlane
+            } else {
+                ContactFeature::Edge(e)
             }
-            TriangleFeature::Vertex(k) => {
-                let v = tri[k as usize];
-                if mesh.vertex_is_flat(v) {
-                    ContactFeature::PatchPlane
-                } else {
-                    ContactFeature::Vertex(v)
-                }
-            }
-        };
-        cand.resolved = feature;
-        let (n, d) = mesh.patch_plane(cand.patch);
-        let to_centre = c - cand.point;
-        let dist = cand.distance_sq.sqrt();
-        match feature {
-            ContactFeature::PatchPlane => {
-                let signed = n.dot(&c) - d;
-                cand.distance = signed.abs();
-                cand.normal = if signed >= 0.0 { n } else { -n };
-            }
-            _ if dist > 0.0 => {
-                cand.distance = dist;
-                cand.normal = to_centre / dist;
-            }
-            _ => {
-                // Centre exactly on the feature: fall back to the face normal.
-                cand.distance = 0.0;
-                cand.normal = mesh.normal(cand.triangle as usize);
+        }
+        TriangleFeature::Vertex(k) => {
+            let v = mesh.triangles()[cand.triangle as usize][k as usize];
+            if mesh.vertex_is_flat(v) {
+                ContactFeature::PatchPlane
+            } else {
+                ContactFeature::Vertex(v)
             }
         }
     }
-    // Step 4: feature elimination.
+}
+
+/// Step 4, feature elimination: every resolved candidate becomes a [`MeshContact`] unless it is
+/// a feature contact of a patch that another, closer contact touches (ties: lower patch id).
+/// The contact point sits at the branch length R − δ/2 from the centre along −normal.
+fn push_surviving_contacts(
+    mesh: &TriangleMesh,
+    wall_velocity: &WallVelocity,
+    sphere: &SphereState,
+    cands: &[Candidate],
+    out: &mut Vec<MeshContact>,
+) {
     for (i, cand) in cands.iter().enumerate() {
         if cand.resolved != ContactFeature::PatchPlane
             && cands.iter().enumerate().any(|(j, other)| {
@@ -229,7 +266,7 @@ pub fn sphere_mesh_contacts(
             continue;
         }
         let branch_len = sphere.radius - 0.5 * (sphere.radius - cand.distance);
-        let contact_point = c - branch_len * cand.normal;
+        let contact_point = sphere.centre - branch_len * cand.normal;
         let v_wall = wall_velocity.at(
             mesh,
             cand.triangle as usize,
