@@ -747,10 +747,8 @@ fn galilean_pair_from_gap(gap: f64, steps: usize) {
     }
 }
 
-#[test]
-fn world_triangle_pressures_add_up_to_the_weight_and_are_written() {
-    // One sphere settles on a meshed floor: the per-triangle forces sum to the wall force,
-    // and over a window at rest the pressure × area sums to the weight m g.
+/// One sphere settled for 0.1 s on a 10 × 10 meshed floor (no cohesion).
+fn sphere_settled_on_meshed_floor() -> World {
     let mut b = WorldBuilder::new();
     let s = b.add_material(soil());
     let w = b.add_material(steel());
@@ -779,6 +777,14 @@ fn world_triangle_pressures_add_up_to_the_weight_and_are_written() {
         .domain(Vector3::repeat(-0.02), Vector3::repeat(0.02));
     let mut world = b.build().unwrap();
     world.run(20_000).unwrap(); // 0.1 s: the e = 0.355 contact has long settled
+    world
+}
+
+#[test]
+fn world_triangle_pressures_add_up_to_the_weight_and_are_written() {
+    // One sphere settles on a meshed floor: the per-triangle forces sum to the wall force,
+    // and over a window at rest the pressure × area sums to the weight m g.
+    let mut world = sphere_settled_on_meshed_floor();
     let dir = std::env::temp_dir().join(format!("sandfish_mesh_walls_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut series = WallLoadSeries::create(&dir.join("floor_load.csv")).unwrap();
@@ -832,10 +838,16 @@ fn world_triangle_pressures_add_up_to_the_weight_and_are_written() {
     assert!(table.starts_with("window_start_s,window_end_s,triangle"));
     let series_text = std::fs::read_to_string(dir.join("floor_load.csv")).unwrap();
     assert_eq!(series_text.lines().count(), 201);
-    // The same through WallRecorder: 100 steps in windows of 25 steps → 4 windows.
     let n_tri = m.mesh().triangles().len();
+    assert_wall_recorder_writes_windows(&mut world, &dir, n_tri);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The same tables through [`WallRecorder`]: 100 steps in windows of 25 steps → 4 windows of
+/// `n_tri` rows, and one load row per step.
+fn assert_wall_recorder_writes_windows(world: &mut World, dir: &std::path::Path, n_tri: usize) {
     let mut rec =
-        WallRecorder::create(&dir, "rec", &world.walls()[0], world.time(), 25.0 * DT).unwrap();
+        WallRecorder::create(dir, "rec", &world.walls()[0], world.time(), 25.0 * DT).unwrap();
     for _ in 0..100 {
         world.step().unwrap();
         rec.observe(world.time(), &world.walls()[0]).unwrap();
@@ -853,7 +865,6 @@ fn world_triangle_pressures_add_up_to_the_weight_and_are_written() {
             .count(),
         101
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -6,7 +6,8 @@ use sandfish::engine::geometry::shapes::bin::{BinParams, bin};
 use sandfish::engine::geometry::shapes::cylinder::{CylinderParams, cylinder};
 use sandfish::engine::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
 use sandfish::engine::geometry::shapes::serrated::{
-    Arrangement, Density, SerratedWedgeParams, TailHeight, figure11_variants, serrated_wedge,
+    Arrangement, Density, SerratedWedge, SerratedWedgeParams, Serration, TailHeight,
+    figure11_variants, serrated_wedge,
 };
 use sandfish::engine::geometry::shapes::wedge::{
     FaceFrame, WedgeFace, WedgeParams, area_facing, wedge,
@@ -58,8 +59,8 @@ fn wedge_angle_from_normals_and_equal_facing_area() {
     }
     let reference = 2.0 * WedgeParams::with_angle_deg(40.0).face_area_m2();
     for a in &areas {
-        // The requirement is 0.1 %; the construction (fixed W and slant s) is exact, so
-        // the measured areas agree to summation round-off.
+        // Equal facing areas within 0.1 % across the series; the construction (fixed W and
+        // slant s) is exact, so the measured areas agree to summation round-off.
         assert!((a - reference).abs() / reference < 1e-3);
         assert!(
             (a - reference).abs() / reference < 1e-12,
@@ -117,72 +118,10 @@ fn every_serration_has_its_dimensions_and_arrangement() {
         assert!((0.8..=1.1).contains(&(p.width_m / p.length_m)));
         assert!((0.3..=0.5).contains(&(p.height_m / p.length_m)));
         for s in &sw.serrations {
-            let f = FaceFrame::new(s.face, p.wedge.included_angle_rad);
-            let tail_mid = 0.5 * (s.tail_corners[0] + s.tail_corners[1]);
-            // Dimensions to round-off of the generated coordinates (~1e-17 m).
-            assert!(
-                ((s.tail_corners[1] - s.tail_corners[0]).norm() - p.width_m).abs() < 1e-12,
-                "{letter}: W"
-            );
-            assert!(
-                ((tail_mid - s.apex).norm() - p.length_m).abs() < 1e-12,
-                "{letter}: L"
-            );
-            assert!(
-                ((tail_mid - s.apex).normalize() - f.e_u).norm() < 1e-9,
-                "{letter}: L along the face"
-            );
-            assert!(
-                ((s.tail_top - tail_mid) - f.normal * p.height_m).norm() < 1e-12,
-                "{letter}: H normal to the face"
-            );
-            for v in [s.apex, s.tail_corners[0], s.tail_corners[1], s.tail_top] {
-                assert!(has_vertex(m, &v), "{letter}: serration vertex in the mesh");
-            }
-            // The raised tail point belongs to exactly the two flanks and the two tail halves.
-            let top = m
-                .vertices()
-                .iter()
-                .position(|v| (v - s.tail_top).norm() < 1e-10)
-                .unwrap() as u32;
-            assert_eq!(m.vertex_triangles(top).len(), 4, "{letter}");
+            assert_serration_dimensions(letter, &p, m, s);
         }
-        // Arrangement: the centre lines of each row, per face.
         for face in [WedgeFace::Upper, WedgeFace::Lower] {
-            let row_centres = |r: usize| {
-                let mut c: Vec<f64> = sw
-                    .serrations
-                    .iter()
-                    .filter(|s| s.face == face && s.row == r)
-                    .map(|s| s.centre_w_m)
-                    .collect();
-                c.sort_by(f64::total_cmp);
-                c
-            };
-            let first = row_centres(0);
-            assert_eq!(first.len(), cols);
-            for r in 1..rows {
-                let c = row_centres(r);
-                match (levels.arrangement, r % 2) {
-                    (Arrangement::Parallel, _) | (Arrangement::Staggered, 0) => {
-                        assert_eq!(c.len(), first.len());
-                        assert!(
-                            c.iter().zip(&first).all(|(a, b)| (a - b).abs() < 1e-12),
-                            "{letter}: row {r} aligned"
-                        );
-                    }
-                    (Arrangement::Staggered, _) => {
-                        assert_eq!(c.len(), cols - 1);
-                        // Shifted by half a pitch: each lies midway between two of row 0.
-                        for (k, w) in c.iter().enumerate() {
-                            assert!(
-                                (w - 0.5 * (first[k] + first[k + 1])).abs() < 1e-12,
-                                "{letter}: row {r} staggered"
-                            );
-                        }
-                    }
-                }
-            }
+            assert_row_arrangement(letter, &p, &sw, face);
         }
         // Volume: the prism plus one tetrahedron-like ramp (⅓·base·H, base ½ L W) per serration.
         let wp = &p.wedge;
@@ -201,6 +140,90 @@ fn every_serration_has_its_dimensions_and_arrangement() {
             .to_string()
             .contains("width_over_length")
     );
+}
+
+/// One serration has width W, length L along its face and height H normal to it, and its four
+/// corners are mesh vertices; the raised tail point belongs to the two flanks and the two tail
+/// halves.
+fn assert_serration_dimensions(
+    letter: char,
+    p: &SerratedWedgeParams,
+    m: &TriangleMesh,
+    s: &Serration,
+) {
+    let f = FaceFrame::new(s.face, p.wedge.included_angle_rad);
+    let tail_mid = 0.5 * (s.tail_corners[0] + s.tail_corners[1]);
+    // Dimensions to round-off of the generated coordinates (~1e-17 m).
+    assert!(
+        ((s.tail_corners[1] - s.tail_corners[0]).norm() - p.width_m).abs() < 1e-12,
+        "{letter}: W"
+    );
+    assert!(
+        ((tail_mid - s.apex).norm() - p.length_m).abs() < 1e-12,
+        "{letter}: L"
+    );
+    assert!(
+        ((tail_mid - s.apex).normalize() - f.e_u).norm() < 1e-9,
+        "{letter}: L along the face"
+    );
+    assert!(
+        ((s.tail_top - tail_mid) - f.normal * p.height_m).norm() < 1e-12,
+        "{letter}: H normal to the face"
+    );
+    for v in [s.apex, s.tail_corners[0], s.tail_corners[1], s.tail_top] {
+        assert!(has_vertex(m, &v), "{letter}: serration vertex in the mesh");
+    }
+    let top = m
+        .vertices()
+        .iter()
+        .position(|v| (v - s.tail_top).norm() < 1e-10)
+        .unwrap() as u32;
+    assert_eq!(m.vertex_triangles(top).len(), 4, "{letter}");
+}
+
+/// Arrangement on one face: the centre lines of every row coincide with row 0's (parallel, and
+/// even rows of a staggered pattern) or lie midway between two of them (odd staggered rows).
+fn assert_row_arrangement(
+    letter: char,
+    p: &SerratedWedgeParams,
+    sw: &SerratedWedge,
+    face: WedgeFace,
+) {
+    let (rows, cols) = (p.rows(), p.columns());
+    let row_centres = |r: usize| {
+        let mut c: Vec<f64> = sw
+            .serrations
+            .iter()
+            .filter(|s| s.face == face && s.row == r)
+            .map(|s| s.centre_w_m)
+            .collect();
+        c.sort_by(f64::total_cmp);
+        c
+    };
+    let first = row_centres(0);
+    assert_eq!(first.len(), cols);
+    for r in 1..rows {
+        let c = row_centres(r);
+        match (p.arrangement, r % 2) {
+            (Arrangement::Parallel, _) | (Arrangement::Staggered, 0) => {
+                assert_eq!(c.len(), first.len());
+                assert!(
+                    c.iter().zip(&first).all(|(a, b)| (a - b).abs() < 1e-12),
+                    "{letter}: row {r} aligned"
+                );
+            }
+            (Arrangement::Staggered, _) => {
+                assert_eq!(c.len(), cols - 1);
+                // Shifted by half a pitch: each lies midway between two of row 0.
+                for (k, w) in c.iter().enumerate() {
+                    assert!(
+                        (w - 0.5 * (first[k] + first[k + 1])).abs() < 1e-12,
+                        "{letter}: row {r} staggered"
+                    );
+                }
+            }
+        }
+    }
 }
 
 #[test]
