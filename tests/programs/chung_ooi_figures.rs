@@ -4,7 +4,7 @@
 //! Run: `cargo run --release --example chung_ooi_figures` (from the crate root; writes
 //! docs/figures/chung_ooi_*.svg and .csv, a few seconds).
 
-#[path = "../tests/support/chung_ooi.rs"]
+#[path = "../support/chung_ooi.rs"]
 mod chung_ooi;
 
 use chung_ooi::*;
@@ -34,8 +34,15 @@ fn write(dir: &Path, name: &str, text: &str) -> sandfish::Result<()> {
 fn main() -> sandfish::Result<()> {
     let dir = Path::new("docs/figures");
     std::fs::create_dir_all(dir).map_err(|e| sandfish::SandfishError::io(dir, e))?;
+    test1_force_time(dir)?;
+    test3_restitution(dir)?;
+    test4_oblique(dir)?;
+    println!("wrote docs/figures/chung_ooi_*.svg and .csv");
+    Ok(())
+}
 
-    // Test 1: force–time of the head-on impacts against Hertz theory.
+/// Test 1: force–time of the head-on impacts of glass and limestone against Hertz theory.
+fn test1_force_time(dir: &Path) -> sandfish::Result<()> {
     let (r, v) = (0.010, 10.0);
     let mut series = Vec::new();
     let mut csv = String::from("material,time_s,force_world_n,force_hertz_n\n");
@@ -85,9 +92,11 @@ fn main() -> sandfish::Result<()> {
             "normal force (kN)",
             series,
         ),
-    )?;
+    )
+}
 
-    // Test 3: realised restitution against the input.
+/// Test 3: realised restitution of Al oxide and cast iron onto a plane against the input.
+fn test3_restitution(dir: &Path) -> sandfish::Result<()> {
     let (r, v) = (0.0025, 3.9);
     let inputs: Vec<f64> = std::iter::once(0.01)
         .chain((1..=10).map(|k| k as f64 / 10.0))
@@ -125,9 +134,13 @@ fn main() -> sandfish::Result<()> {
             "realised restitution e_out",
             series,
         ),
-    )?;
+    )
+}
 
-    // Test 4: oblique impacts of Al oxide, e 0.98, μ 0.092.
+/// Test 4: oblique impacts of Al oxide (e 0.98, μ 0.092) at 1°–85° incidence against
+/// rigid-body theory: tangential restitution, R ω' / V and the rebound angle.
+fn test4_oblique(dir: &Path) -> sandfish::Result<()> {
+    let (r, v) = (0.0025, 3.9);
     let (e, mu) = (0.98, 0.092);
     let mat = al_oxide();
     let dt = hertz_sphere_plane(&mat, r, v).duration / STEPS_PER_CONTACT;
@@ -169,6 +182,15 @@ fn main() -> sandfish::Result<()> {
         }
     }
     write(dir, "chung_ooi_test4_oblique.csv", &csv)?;
+    plot_oblique(dir, &sim, &rigid)
+}
+
+/// One SVG per outcome of test 4: `sim[i]` (World) against `rigid[i]` (theory), (deg, value).
+fn plot_oblique(
+    dir: &Path,
+    sim: &[Vec<(f64, f64)>; 3],
+    rigid: &[Vec<(f64, f64)>; 3],
+) -> sandfish::Result<()> {
     let labels = [
         ("tangential_restitution", "tangential restitution v_t'/v_t"),
         ("angular_velocity", "R ω' / V"),
@@ -200,6 +222,5 @@ fn main() -> sandfish::Result<()> {
             ),
         )?;
     }
-    println!("wrote docs/figures/chung_ooi_*.svg and .csv");
     Ok(())
 }

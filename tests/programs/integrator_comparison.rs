@@ -4,9 +4,9 @@
 //!
 //! Run: `cargo run --release --example integrator_comparison` (about a second).
 
-#[path = "../tests/support/chung_ooi.rs"]
+#[path = "../support/chung_ooi.rs"]
 mod chung_ooi;
-#[path = "../tests/support/plane.rs"]
+#[path = "../support/plane.rs"]
 mod plane;
 
 use chung_ooi::*;
@@ -74,32 +74,53 @@ fn rolling(integrator: Integrator) -> f64 {
     a_meas / a - 1.0
 }
 
-fn main() {
-    let schemes = [
-        ("velocity Verlet", Integrator::VelocityVerlet),
-        ("symplectic Euler", Integrator::SymplecticEuler),
-    ];
-    let mut rows: Vec<(String, Vec<String>)> = Vec::new();
-    let mut push = |name: &str, values: [f64; 2]| {
-        rows.push((
+/// The two schemes compared, in table column order.
+const SCHEMES: [(&str, Integrator); 2] = [
+    ("velocity Verlet", Integrator::VelocityVerlet),
+    ("symplectic Euler", Integrator::SymplecticEuler),
+];
+
+/// Rows of the table: a test name and one value per scheme.
+#[derive(Default)]
+struct Rows(Vec<(String, Vec<String>)>);
+
+impl Rows {
+    fn push(&mut self, name: &str, values: [f64; 2]) {
+        self.0.push((
             name.to_string(),
             values.iter().map(|v| format!("{v:+.2e}")).collect(),
         ));
-    };
-    let s = schemes.map(|(_, i)| sliding(i));
-    push("sliding: t_roll / t* − 1 (dt = 0.1 T_R)", [s[0].0, s[1].0]);
-    push("sliding: v(t_roll) / (5/7 v₀) − 1", [s[0].1, s[1].1]);
-    let r = schemes.map(|(_, i)| rolling(i));
-    push("rolling: deceleration / (5/7 μ_r g) − 1", r);
+    }
+}
 
+fn main() {
+    let mut rows = Rows::default();
+    let s = SCHEMES.map(|(_, i)| sliding(i));
+    rows.push("sliding: t_roll / t* − 1 (dt = 0.1 T_R)", [s[0].0, s[1].0]);
+    rows.push("sliding: v(t_roll) / (5/7 v₀) − 1", [s[0].1, s[1].1]);
+    let r = SCHEMES.map(|(_, i)| rolling(i));
+    rows.push("rolling: deceleration / (5/7 μ_r g) − 1", r);
+    chung_ooi_test1_rows(&mut rows);
+    chung_ooi_test3_and_4_rows(&mut rows);
+
+    println!("| test | {} | {} |", SCHEMES[0].0, SCHEMES[1].0);
+    println!("|---|---|---|");
+    for (name, v) in rows.0 {
+        println!("| {name} | {} | {} |", v[0], v[1]);
+    }
+}
+
+/// Chung–Ooi test 1 (glass, head-on at ±10 m/s, dt = t_c/1000): peak overlap, contact
+/// duration and the largest force deviation from Hertz theory.
+fn chung_ooi_test1_rows(rows: &mut Rows) {
     let mat = glass();
     let hertz = hertz_two_spheres(&mat, 0.010, 20.0);
-    let t1 = schemes.map(|(_, i)| head_on_with(i, mat, 0.010, 10.0, 1.0, hertz.duration / 1000.0));
-    push(
+    let t1 = SCHEMES.map(|(_, i)| head_on_with(i, mat, 0.010, 10.0, 1.0, hertz.duration / 1000.0));
+    rows.push(
         "C–O test 1 glass: δ_max / Hertz − 1 (t_c/1000)",
         [0, 1].map(|k| t1[k].max_overlap / hertz.max_overlap - 1.0),
     );
-    push(
+    rows.push(
         "C–O test 1 glass: t_c / Hertz − 1",
         [0, 1].map(|k| t1[k].duration / hertz.duration - 1.0),
     );
@@ -112,16 +133,20 @@ fn main() {
             .fold(0.0, f64::max)
             / hertz.max_force
     };
-    push(
+    rows.push(
         "C–O test 1 glass: max of abs(F − F_Hertz) / F_max",
         [curve(&t1[0]), curve(&t1[1])],
     );
+}
 
+/// Chung–Ooi tests 3 and 4 (Al oxide onto a plane at 3.9 m/s): realised restitution at
+/// e = 0.01 and 0.5, and the 40° oblique impact against rigid-body theory.
+fn chung_ooi_test3_and_4_rows(rows: &mut Rows) {
     let (r3, v3) = (0.0025, 3.9);
     let ox = al_oxide();
     let dt3 = hertz_sphere_plane(&ox, r3, v3).duration / 1000.0;
     for e in [0.01, 0.5] {
-        let vals = schemes.map(|(_, i)| {
+        let vals = SCHEMES.map(|(_, i)| {
             onto_plane_with(i, ox, r3, Vector3::new(0.0, 0.0, -v3), e, 0.0, dt3)
                 .velocity_after
                 .z
@@ -129,13 +154,13 @@ fn main() {
                 / e
                 - 1.0
         });
-        push(
+        rows.push(
             &format!("C–O test 3 Al oxide: e_out / e_in − 1 at e = {e}"),
             vals,
         );
     }
     let theta = 40f64.to_radians();
-    let outcomes = schemes.map(|(_, i)| {
+    let outcomes = SCHEMES.map(|(_, i)| {
         let rec = onto_plane_with(
             i,
             ox,
@@ -151,18 +176,12 @@ fn main() {
             rigid_oblique(e_n, 0.092, theta),
         )
     });
-    push(
+    rows.push(
         "C–O test 4, 40°: e_t − rigid",
         outcomes.map(|(o, t)| o.0 - t.0),
     );
-    push(
+    rows.push(
         "C–O test 4, 40°: Rω' / rigid − 1",
         outcomes.map(|(o, t)| o.1 / t.1 - 1.0),
     );
-
-    println!("| test | {} | {} |", schemes[0].0, schemes[1].0);
-    println!("|---|---|---|");
-    for (name, v) in rows {
-        println!("| {name} | {} | {} |", v[0], v[1]);
-    }
 }

@@ -1,5 +1,6 @@
 //! Chung & Ooi (2011) impact benchmarks run in the World, and their analytic references.
-//! Shared by `tests/chung_ooi.rs` and `examples/chung_ooi_figures.rs` (included with `#[path]`).
+//! Shared by `tests/chung_ooi.rs`, `tests/programs/chung_ooi_figures.rs` and
+//! `tests/programs/integrator_comparison.rs` (included with `#[path]`).
 //! Derivations: docs/verification.md §Chung–Ooi.
 #![allow(dead_code)] // the test and the example use different subsets
 

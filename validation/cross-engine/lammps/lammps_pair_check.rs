@@ -1,4 +1,4 @@
-//! Two-sphere cross-checks against LAMMPS (`validation/lammps/README.md`).
+//! Two-sphere cross-checks against LAMMPS (`validation/cross-engine/lammps/README.md`).
 //!
 //! `cargo run --release --example lammps_pair_check -- impact` prints the head-on impact of two
 //! 2 mm Table 9 soil spheres (relative speed 1 m/s, no gravity) through `World::step`, as CSV
