@@ -19,7 +19,7 @@ pub enum FillTarget {
 /// not exhaust the memory. The paper-scale tool bin, the largest preset, is ≈ 2·10⁶.
 pub const MAX_FILL_PARTICLES: usize = 10_000_000;
 
-/// Integer particle counts per class for `target` (step 1 of the module docs).
+/// Integer particle counts per class for `target` (step 1 of the factory docs).
 ///
 /// Largest-remainder rounding: nᵢ = ⌊xᵢ⌋, then the leftover count goes one each to the classes
 /// with the largest fractional parts (ties to the lower class index, so the result is

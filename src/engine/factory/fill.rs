@@ -21,7 +21,7 @@ pub struct FillSpec {
     pub max_attempts_per_particle: usize,
 }
 
-/// Generate a packing for `spec` (step 2 of the module docs). Deterministic: the same spec
+/// Generate a packing for `spec` (step 2 of the factory docs). Deterministic: the same spec
 /// gives the same bits.
 pub fn fill_region(spec: &FillSpec) -> Result<Packing> {
     spec.region.validate()?;

@@ -15,6 +15,7 @@
 //!    fills that then settle under gravity are what this factory is for.
 //!
 //! All particles of a fill have the same material density, so mass fractions equal volume
+//! fractions and the factory needs no density except to convert a target mass.
 //!
 //! Modules: the size distribution ([`SizeDistribution`]), the region ([`Region`]), the counts
 //! per class ([`class_counts`]), the placement ([`fill_region`]) with its overlap grid, and the
