@@ -12,8 +12,8 @@ mod plane;
 use chung_ooi::*;
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::integrator::Integrator;
-use sandfish::engine::material::InteractionPair;
 use sandfish::engine::timestep::rayleigh_time_step;
 
 /// Relative errors of the sliding test: (t_roll, v at the crossing); lever-arm exact references.

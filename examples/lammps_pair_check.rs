@@ -9,10 +9,10 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::bench::table9_soil;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, evaluate,
 };
-use sandfish::engine::material::InteractionPair;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::world::WorldBuilder;
 

@@ -3,6 +3,7 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::hertz_normal_force;
 use sandfish::engine::contact::jkr::{
     jkr_contact_radius, jkr_critical_gap, jkr_edem_critical_contact_radius,
@@ -13,7 +14,7 @@ use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, JkrFrictionLoad,
     contact_persists, contact_range, evaluate,
 };
-use sandfish::engine::material::{InteractionPair, Material};
+use sandfish::engine::material::Material;
 
 const PI: f64 = std::f64::consts::PI;
 /// Table 9 surface energy (J/m²).

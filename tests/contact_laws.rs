@@ -4,6 +4,7 @@
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use sandfish::SandfishError;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::{
     damping_beta, damping_coefficient, hertz_normal_force, hertz_normal_stiffness,
 };
@@ -16,8 +17,7 @@ use sandfish::engine::contact::{
     evaluate,
 };
 use sandfish::engine::material::{
-    InteractionPair, Material, effective_mass, effective_radius, effective_shear_modulus,
-    effective_young_modulus,
+    Material, effective_mass, effective_radius, effective_shear_modulus, effective_young_modulus,
 };
 use sandfish::engine::timestep::{
     check_time_step, hertz_contact_duration, hertz_max_overlap, rayleigh_time_step,

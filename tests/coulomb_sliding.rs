@@ -15,8 +15,9 @@ mod plane;
 use nalgebra::Vector3;
 use plane::{G, glass, sphere_on_plane, state, static_overlap, tilt};
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
-use sandfish::engine::material::{InteractionPair, effective_shear_modulus};
+use sandfish::engine::material::effective_shear_modulus;
 use sandfish::engine::timestep::rayleigh_time_step;
 
 const R: f64 = 0.005;

@@ -12,11 +12,12 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::jkr::{
     jkr_critical_sticking_velocity, jkr_edem_critical_overlap, jkr_force,
     jkr_hysteretic_loop_energy, jkr_overlap, jkr_pulloff_force, jkr_separation_overlap,
 };
-use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::material::{Material, effective_young_modulus};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::world::{World, WorldBuilder};
 

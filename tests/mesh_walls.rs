@@ -5,6 +5,7 @@
 //! wall type, so any difference in the force history comes from the wall geometry alone.
 
 use nalgebra::{Unit, Vector3};
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::{self, CohesionModel, ContactForce, ContactHistory, ContactParams};
 use sandfish::engine::geometry::motion::{Motion, MovingMesh};
 use sandfish::engine::geometry::shapes::bin::{BinParams, bin};
@@ -12,7 +13,7 @@ use sandfish::engine::geometry::sphere_triangle::sphere_wall_geometry;
 use sandfish::engine::geometry::{
     MeshContact, MeshContactScratch, MeshHistory, SphereState, TriangleMesh, sphere_mesh_contacts,
 };
-use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::material::{Material, effective_young_modulus};
 
 const RADIUS: f64 = 1.5e-3;
 const DT: f64 = 5e-6; // ≈ 10 % of the Rayleigh time 5.1e-5 s of a 1.5 mm soil particle

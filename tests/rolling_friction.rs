@@ -21,6 +21,7 @@ mod plane;
 
 use nalgebra::Vector3;
 use plane::{G, RestingSphere, glass, resting_sphere, sphere_on_plane, state, tilt};
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::{damping_beta, damping_coefficient};
 use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
 use sandfish::engine::contact::rolling::{
@@ -28,7 +29,7 @@ use sandfish::engine::contact::rolling::{
     liggghts_epsd2_rolling_torque, relative_spin_rolling_torque, rvd_rolling_torque,
 };
 use sandfish::engine::contact::{CohesionModel, ContactParams};
-use sandfish::engine::material::{InteractionPair, effective_shear_modulus};
+use sandfish::engine::material::effective_shear_modulus;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::timestep::{
     rayleigh_time_step, rolling_spring_frequency_factor, stable_time_step, stable_time_step_for,

@@ -15,10 +15,10 @@ mod plane;
 use nalgebra::Vector3;
 use plane::{G, RestingSphere, glass, resting_sphere, sphere_on_plane};
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::twisting::{
     TwistingContact, TwistingResistance, marshall_twisting_torque, twist_rate,
 };
-use sandfish::engine::material::InteractionPair;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::timestep::rayleigh_time_step;
 use sandfish::engine::world::{World, WorldBuilder};

@@ -16,11 +16,12 @@ use std::time::Instant;
 use nalgebra::Vector3;
 
 use crate::engine::contact::CohesionModel;
+use crate::engine::contact::InteractionPair;
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
 use crate::engine::error::{Result, SandfishError};
 use crate::engine::io::write_atomically;
-use crate::engine::material::{InteractionPair, Material};
+use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
 use crate::engine::rng::SplitMix64;
 use crate::engine::timestep::rayleigh_time_step;

@@ -8,13 +8,14 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::engine::contact::InteractionPair;
 use crate::engine::contact::{
     self, ContactGeometry, ContactHistory, ContactParams, rolling, twisting,
 };
 use crate::engine::contacts::{ActiveContact, NO_CONTACT, PairContacts, WallContact, WallContacts};
 use crate::engine::error::{Result, SandfishError};
 use crate::engine::integrator::{self, Integrator};
-use crate::engine::material::{InteractionPair, Material};
+use crate::engine::material::Material;
 use crate::engine::neighbour::{CellGrid, NeighbourList};
 use crate::engine::particles::{ParticleId, Particles, PermuteScratch, SphereSpec};
 use crate::engine::timestep;

@@ -4,8 +4,9 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::integrator::Integrator;
-use sandfish::engine::material::{InteractionPair, Material};
+use sandfish::engine::material::Material;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::walls::{Wall, WallShape};
 use sandfish::engine::world::{World, WorldBuilder};

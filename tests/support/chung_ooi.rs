@@ -5,8 +5,9 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::integrator::Integrator;
-use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::material::{Material, effective_young_modulus};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::walls::{Wall, WallShape};
 use sandfish::engine::world::{World, WorldBuilder};

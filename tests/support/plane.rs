@@ -4,12 +4,11 @@
 #![allow(dead_code)] // each test file uses a subset
 
 use nalgebra::Vector3;
+use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::hertz_normal_force;
 use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
 use sandfish::engine::integrator::Integrator;
-use sandfish::engine::material::{
-    InteractionPair, Material, effective_shear_modulus, effective_young_modulus,
-};
+use sandfish::engine::material::{Material, effective_shear_modulus, effective_young_modulus};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::walls::{Wall, WallShape};
 use sandfish::engine::world::{World, WorldBuilder};

@@ -9,12 +9,14 @@
 pub mod hertz;
 pub mod jkr;
 pub mod mindlin;
+pub mod pair;
 pub mod rolling;
 pub mod twisting;
 
+pub use pair::InteractionPair;
+
 use crate::engine::material::{
-    InteractionPair, Material, effective_mass, effective_radius, effective_shear_modulus,
-    effective_young_modulus,
+    Material, effective_mass, effective_radius, effective_shear_modulus, effective_young_modulus,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

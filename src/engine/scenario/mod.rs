@@ -14,6 +14,7 @@ use nalgebra::{Rotation3, Unit, Vector3};
 use std::path::{Path, PathBuf};
 
 use crate::engine::contact::CohesionModel;
+use crate::engine::contact::InteractionPair;
 use crate::engine::factory::{
     FillSpec, FillTarget, Region, SizeClass, SizeDistribution, fill_region,
 };
@@ -22,7 +23,7 @@ use crate::engine::geometry::motion::{Motion, TravellingWave};
 use crate::engine::geometry::shapes::NamedShape;
 use crate::engine::geometry::stl::{metres_per_unit, parse_stl};
 use crate::engine::integrator::Integrator;
-use crate::engine::material::{InteractionPair, Material};
+use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
 use crate::engine::record::binary;
 use crate::engine::record::hash::fnv1a_64;

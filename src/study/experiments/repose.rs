@@ -15,11 +15,12 @@ use nalgebra::Vector3;
 use crate::engine::coarse_grain::{
     CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain,
 };
+use crate::engine::contact::InteractionPair;
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
 use crate::engine::contact::{CohesionModel, ContactParams, JkrFrictionLoad};
 use crate::engine::factory::{FillSpec, FillTarget, Region, fill_region};
-use crate::engine::material::{InteractionPair, Material};
+use crate::engine::material::Material;
 use crate::engine::record::vtk::particles_vtk;
 use crate::engine::timestep::{rayleigh_time_step, stable_time_step};
 use crate::engine::walls::{Wall, WallMotion, WallShape};

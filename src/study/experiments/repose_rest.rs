@@ -178,7 +178,8 @@ impl SteadyShape {
 mod tests {
     use super::*;
     use crate::engine::contact::CohesionModel;
-    use crate::engine::material::{InteractionPair, Material};
+    use crate::engine::contact::InteractionPair;
+    use crate::engine::material::Material;
     use crate::engine::particles::SphereSpec;
     use crate::engine::world::WorldBuilder;
     use nalgebra::Vector3;

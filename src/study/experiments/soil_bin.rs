@@ -16,8 +16,9 @@ use crate::engine::coarse_grain::{
     CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain,
 };
 use crate::engine::contact::CohesionModel;
+use crate::engine::contact::InteractionPair;
 use crate::engine::factory::{FillSpec, FillTarget, Region, SizeDistribution, fill_region};
-use crate::engine::material::{InteractionPair, Material};
+use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
 use crate::engine::timestep::rayleigh_time_step;
 use crate::engine::walls::{Wall, WallShape};

@@ -1,0 +1,87 @@
+//! The interaction pair: what a contact between two materials is made of, as LAMMPS
+//! `pair_style granular` chooses it per pair of atom types (`docs/contact-models.md`).
+//!
+//! Restitution, static and rolling friction, the JKR surface energy and the cohesion law. It
+//! validates on construction and on deserialisation, so a scenario file with a bad value is an
+//! error naming the field, never a panic later.
+
+use super::CohesionModel;
+use crate::{Result, SandfishError};
+use serde::{Deserialize, Serialize};
+
+/// Properties of a pair of materials (Table 9's "particle–particle" and "particle–steel" rows).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "InteractionPairFields")]
+pub struct InteractionPair {
+    /// Coefficient of restitution e, in (0, 1].
+    pub restitution: f64,
+    /// Coefficient of static friction μ_s, ≥ 0.
+    pub static_friction: f64,
+    /// Coefficient of rolling friction μ_r, ≥ 0.
+    pub rolling_friction: f64,
+    /// JKR surface energy γ (J/m²), ≥ 0; only used when `cohesion` is a JKR model.
+    pub surface_energy_j_m2: f64,
+    /// Cohesion law between the two materials.
+    pub cohesion: CohesionModel,
+}
+
+/// Unvalidated mirror of [`InteractionPair`], the target of deserialisation.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InteractionPairFields {
+    restitution: f64,
+    static_friction: f64,
+    rolling_friction: f64,
+    surface_energy_j_m2: f64,
+    cohesion: CohesionModel,
+}
+
+impl TryFrom<InteractionPairFields> for InteractionPair {
+    type Error = SandfishError;
+    fn try_from(f: InteractionPairFields) -> Result<Self> {
+        InteractionPair::new(
+            f.restitution,
+            f.static_friction,
+            f.rolling_friction,
+            f.surface_energy_j_m2,
+            f.cohesion,
+        )
+    }
+}
+
+impl InteractionPair {
+    /// A validated pair: 0 < e ≤ 1, μ_s ≥ 0, μ_r ≥ 0, γ ≥ 0 (all finite).
+    ///
+    /// e = 0 is excluded because β = ln e / √(ln² e + π²) needs ln e finite (β → −1 as e → 0).
+    pub fn new(
+        restitution: f64,
+        static_friction: f64,
+        rolling_friction: f64,
+        surface_energy_j_m2: f64,
+        cohesion: CohesionModel,
+    ) -> Result<Self> {
+        if !(restitution > 0.0 && restitution <= 1.0) {
+            return Err(SandfishError::invalid(
+                "restitution",
+                restitution,
+                "in (0, 1]",
+            ));
+        }
+        for (field, value) in [
+            ("static_friction", static_friction),
+            ("rolling_friction", rolling_friction),
+            ("surface_energy_j_m2", surface_energy_j_m2),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(SandfishError::invalid(field, value, "finite and >= 0"));
+            }
+        }
+        Ok(InteractionPair {
+            restitution,
+            static_friction,
+            rolling_friction,
+            surface_energy_j_m2,
+            cohesion,
+        })
+    }
+}
