@@ -12,7 +12,7 @@ mod plane;
 use chung_ooi::*;
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::integrator::Integrator;
 use sandfish::engine::timestep::rayleigh_time_step;
 
@@ -21,7 +21,15 @@ fn sliding(integrator: Integrator) -> (f64, f64) {
     let (r, mu, v0) = (0.005, 0.3, 0.5);
     let mat = plane::glass();
     let dt = 0.1 * rayleigh_time_step(r, &mat);
-    let pair = InteractionPair::new(0.5, mu, 0.0, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.5,
+        static_friction: mu,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let mass = sphere_mass(&mat, r);
     let lever = r - 0.5 * plane::static_overlap(&mat, r, mass * plane::G);
     let k = 2.5 * (lever / r).powi(2);
@@ -53,7 +61,15 @@ fn rolling(integrator: Integrator) -> f64 {
     let (r, mu_r, v0) = (0.005, 0.1, 0.05);
     let mat = plane::glass();
     let dt = 0.1 * rayleigh_time_step(r, &mat);
-    let pair = InteractionPair::new(0.5, 0.5, mu_r, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.5,
+        static_friction: 0.5,
+        rolling_friction: mu_r,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let mass = sphere_mass(&mat, r);
     let lever = r - 0.5 * plane::static_overlap(&mat, r, mass * plane::G);
     let a = mu_r * plane::G / (1.0 + 0.4 * (r / lever).powi(2));

@@ -9,10 +9,10 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::bench::table9_soil;
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, evaluate,
 };
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::world::WorldBuilder;
 
@@ -25,7 +25,14 @@ fn impact() -> sandfish::Result<()> {
     b.set_interaction(
         soil,
         soil,
-        InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None)?,
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })?,
     );
     // Start 10 µm apart, approaching at 0.5 m/s each.
     for (x, v) in [(-RADIUS_M - 5e-6, 0.5), (RADIUS_M + 5e-6, -0.5)] {
@@ -54,7 +61,14 @@ fn impact() -> sandfish::Result<()> {
 
 fn pulloff() -> sandfish::Result<()> {
     let soil = table9_soil();
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem)?;
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: 4.0,
+        cohesion: CohesionModel::JkrEdem,
+        ..PairFields::default()
+    })?;
     let mass = soil.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * RADIUS_M.powi(3);
     let params =
         ContactParams::between_particles(&soil, &soil, &pair, RADIUS_M, mass, RADIUS_M, mass);

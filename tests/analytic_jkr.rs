@@ -3,7 +3,6 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::hertz_normal_force;
 use sandfish::engine::contact::jkr::{
     jkr_contact_radius, jkr_critical_gap, jkr_edem_critical_contact_radius,
@@ -14,6 +13,7 @@ use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, JkrFrictionLoad,
     contact_persists, contact_range, evaluate,
 };
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::Material;
 
 const PI: f64 = std::f64::consts::PI;
@@ -28,7 +28,15 @@ fn soil() -> Material {
 
 fn params(cohesion: CohesionModel, gamma: f64) -> ContactParams {
     let m = soil().density_kg_m3 * 4.0 / 3.0 * PI * RADIUS.powi(3);
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, gamma, cohesion).expect("valid pair");
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: gamma,
+        cohesion,
+        ..PairFields::default()
+    })
+    .expect("valid pair");
     ContactParams::between_particles(&soil(), &soil(), &pair, RADIUS, m, RADIUS, m)
 }
 
@@ -380,7 +388,15 @@ fn hysteretic_sticking_boundary_matches_the_loop_energy() {
     };
     // Elastic (e = 1) so the only loss is the JKR loop.
     let m = soil().density_kg_m3 * 4.0 / 3.0 * PI * RADIUS.powi(3);
-    let pair = InteractionPair::new(1.0, 0.0, 0.0, GAMMA, CohesionModel::JkrHysteretic).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 1.0,
+        static_friction: 0.0,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: GAMMA,
+        cohesion: CohesionModel::JkrHysteretic,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, RADIUS, m, RADIUS, m);
     let (d_u, f_u) = units(&p);
     // Loop energy: closed form vs its reduced value 7.1671668 (midpoint quadrature with 1e5

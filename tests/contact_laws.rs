@@ -4,7 +4,6 @@
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use sandfish::SandfishError;
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::{
     damping_beta, damping_coefficient, hertz_normal_force, hertz_normal_stiffness,
 };
@@ -16,6 +15,7 @@ use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, contact_persists, contact_range,
     evaluate,
 };
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::{
     Material, effective_mass, effective_radius, effective_shear_modulus, effective_young_modulus,
 };
@@ -36,7 +36,15 @@ fn steel() -> Material {
 
 /// Table 9 particle–steel pair without cohesion.
 fn soil_steel_pair() -> InteractionPair {
-    InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).expect("valid pair")
+    InteractionPair::new(PairFields {
+        restitution: 0.355,
+        static_friction: 0.7,
+        rolling_friction: 0.5,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .expect("valid pair")
 }
 
 /// Relative difference, for tolerances stated as round-off multiples.
@@ -306,7 +314,15 @@ fn evaluate_reports_rolling_capacity_not_torque() {
     assert_eq!(f.rolling_capacity_j, 0.0);
 
     // Two particles (radii r and 2r): each gets μ_r N times its own centre–contact distance.
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, 2.0 * r, 8.0 * m);
     let n = Vector3::z();
     let geom = ContactGeometry {
@@ -352,7 +368,16 @@ fn bad_materials_and_pairs_name_the_field() {
         field_of(Material::new(1e6, 0.3, -2.0).unwrap_err()),
         "density_kg_m3"
     );
-    let pair = |e, mu, mr, g| InteractionPair::new(e, mu, mr, g, CohesionModel::JkrEdem);
+    let pair = |e, mu, mr, g| {
+        InteractionPair::new(PairFields {
+            restitution: e,
+            static_friction: mu,
+            rolling_friction: mr,
+            surface_energy_j_m2: g,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })
+    };
     assert_eq!(
         field_of(pair(0.0, 0.5, 0.1, 1.0).unwrap_err()),
         "restitution"
@@ -417,7 +442,15 @@ fn rayleigh_step_for_the_papers_particles() {
 fn hertz_time_scales_and_stability_bound() {
     let r = 0.5e-3;
     let m = sphere_mass(&soil(), r);
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: 4.0,
+        cohesion: CohesionModel::JkrEdem,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, r, m);
     let v = 1.0;
     // Energy balance at δ_max: ½ m* v² = 8/15 E* √R* δ_max^{5/2} (round-off of powf: 1e-14).
@@ -456,7 +489,7 @@ proptest! {
         let cohesion = [CohesionModel::None, CohesionModel::JkrEdem, CohesionModel::JkrHysteretic][model];
         let r = 1e-3;
         let m = sphere_mass(&soil(), r);
-        let pair = InteractionPair::new(e, 0.54, 0.462, gamma, cohesion).unwrap();
+        let pair = InteractionPair::new(PairFields { restitution: e, static_friction: 0.54, rolling_friction: 0.462, surface_energy_j_m2: gamma, cohesion, ..PairFields::default() }).unwrap();
         let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, 2.0 * r, 8.0 * m);
         let overlap = overlap_rel * r;
         let n = Vector3::new(0.3, -0.4, 0.866_025_403_784_438_6).normalize();
@@ -489,7 +522,15 @@ proptest! {
 fn realised_restitution(e: f64) -> f64 {
     let r = 1e-3;
     let m = sphere_mass(&soil(), r);
-    let pair = InteractionPair::new(e, 0.0, 0.0, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: e,
+        static_friction: 0.0,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, r, m);
     let v0 = 1.0;
     let dt = hertz_contact_duration(&p, v0) / 1e5;
@@ -557,7 +598,7 @@ proptest! {
         let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
         let r = 1e-3;
         let m = sphere_mass(&soil(), r);
-        let pair = InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem).unwrap();
+        let pair = InteractionPair::new(PairFields { restitution: 0.187, static_friction: 0.54, rolling_friction: 0.462, surface_energy_j_m2: 4.0, cohesion: CohesionModel::JkrEdem, ..PairFields::default() }).unwrap();
         let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, r, m);
         let n = Vector3::new(0.2, 0.5, -0.8).normalize();
         let overlap = overlap_rel * r;

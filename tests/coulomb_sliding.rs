@@ -15,8 +15,8 @@ mod plane;
 use nalgebra::Vector3;
 use plane::{G, glass, sphere_on_plane, state, static_overlap, tilt};
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::effective_shear_modulus;
 use sandfish::engine::timestep::rayleigh_time_step;
 
@@ -26,7 +26,15 @@ const MU: f64 = 0.3;
 const E: f64 = 0.5;
 
 fn friction_pair() -> InteractionPair {
-    InteractionPair::new(E, MU, 0.0, 0.0, CohesionModel::None).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: E,
+        static_friction: MU,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 /// Mass, static overlap, lever arm ℓ = R − δ/2 and Mindlin stiffness S_t = 8G*√(Rδ) at rest.

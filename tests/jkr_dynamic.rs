@@ -12,11 +12,11 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::jkr::{
     jkr_critical_sticking_velocity, jkr_edem_critical_overlap, jkr_force,
     jkr_hysteretic_loop_energy, jkr_overlap, jkr_pulloff_force, jkr_separation_overlap,
 };
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::{Material, effective_young_modulus};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::world::{World, WorldBuilder};
@@ -41,7 +41,15 @@ fn pair_world(cohesion: CohesionModel, overlap: f64, v: f64, prescribed: bool, d
     b.set_interaction(
         m,
         m,
-        InteractionPair::new(1.0, 0.0, 0.0, GAMMA, cohesion).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 1.0,
+            static_friction: 0.0,
+            rolling_friction: 0.0,
+            surface_energy_j_m2: GAMMA,
+            cohesion,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     let half = R - 0.5 * overlap;
     let (s0, s1) =

@@ -5,8 +5,8 @@
 //! wall type, so any difference in the force history comes from the wall geometry alone.
 
 use nalgebra::{Unit, Vector3};
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::{self, CohesionModel, ContactForce, ContactHistory, ContactParams};
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::geometry::motion::{Motion, MovingMesh};
 use sandfish::engine::geometry::shapes::bin::{BinParams, bin};
 use sandfish::engine::geometry::sphere_triangle::sphere_wall_geometry;
@@ -33,7 +33,15 @@ fn params(surface_energy: f64) -> ContactParams {
     } else {
         CohesionModel::None
     };
-    let pair = InteractionPair::new(0.355, 0.7, 0.5, surface_energy, cohesion).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.355,
+        static_friction: 0.7,
+        rolling_friction: 0.5,
+        surface_energy_j_m2: surface_energy,
+        cohesion,
+        ..PairFields::default()
+    })
+    .unwrap();
     ContactParams::particle_wall(&soil(), &steel(), &pair, RADIUS, mass())
 }
 
@@ -594,12 +602,28 @@ fn heap_world(floor: WallShape, floor_motion: WallMotion) -> World {
     b.set_interaction(
         s,
         s,
-        InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 4.0,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.set_interaction(
         s,
         w,
-        InteractionPair::new(0.355, 0.7, 0.5, 4.0, CohesionModel::JkrEdem).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: 4.0,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     for k in 0..12 {
         let r = [0.5e-3, 1.0e-3, 1.5e-3][k % 3];
@@ -691,12 +715,28 @@ fn galilean_pair_from_gap(gap: f64, steps: usize) {
         b.set_interaction(
             s,
             s,
-            InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.187,
+                static_friction: 0.54,
+                rolling_friction: 0.462,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.set_interaction(
             s,
             w,
-            InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.355,
+                static_friction: 0.7,
+                rolling_friction: 0.5,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.add_sphere(
             SphereSpec::at_rest(Vector3::new(0.0, 0.0, RADIUS + gap), RADIUS, s)
@@ -758,12 +798,28 @@ fn world_triangle_pressures_add_up_to_the_weight_and_are_written() {
     b.set_interaction(
         s,
         s,
-        InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.set_interaction(
         s,
         w,
-        InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.add_sphere(SphereSpec::at_rest(
         Vector3::new(1.3e-3, 0.7e-3, RADIUS),
@@ -870,12 +926,28 @@ fn world_deformation_velocity_enters_the_contact() {
         b.set_interaction(
             s,
             s,
-            InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.187,
+                static_friction: 0.54,
+                rolling_friction: 0.462,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.set_interaction(
             s,
             w,
-            InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.355,
+                static_friction: 0.7,
+                rolling_friction: 0.5,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.add_sphere(SphereSpec::at_rest(
             Vector3::new(0.0, 0.0, RADIUS + 1.0337e-4),
@@ -947,12 +1019,28 @@ fn world_swinging_sandfish_cheek_kicks_a_grain() {
     b.set_interaction(
         s,
         s,
-        InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.set_interaction(
         s,
         w,
-        InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     let x0 = -p.wavelength_m;
     let cheek_y = p.centreline_y(x0) + 0.5 * p.width_m;

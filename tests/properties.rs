@@ -8,7 +8,7 @@ use common::{soil, steel};
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::Material;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::rng::SplitMix64;
@@ -17,12 +17,28 @@ use sandfish::engine::world::{World, WorldBuilder};
 
 /// Table 9 particle–particle properties with surface energy `gamma` (J/m²).
 fn soil_pair(gamma: f64, cohesion: CohesionModel) -> InteractionPair {
-    InteractionPair::new(0.187, 0.54, 0.462, gamma, cohesion).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: gamma,
+        cohesion,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 /// Table 9 particle–steel properties.
 fn steel_pair(gamma: f64, cohesion: CohesionModel) -> InteractionPair {
-    InteractionPair::new(0.355, 0.7, 0.5, gamma, cohesion).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: 0.355,
+        static_friction: 0.7,
+        rolling_friction: 0.5,
+        surface_energy_j_m2: gamma,
+        cohesion,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 /// One body's initial state: position, velocity, angular velocity, radius.
@@ -170,12 +186,12 @@ proptest! {
         };
         let mut builder = WorldBuilder::new();
         let m = builder.add_material(Material::new(shear_modulus, poisson, density).unwrap());
-        builder.set_interaction(m, m, InteractionPair::new(e, mu, mu_r, gamma, cohesion).unwrap());
+        builder.set_interaction(m, m, InteractionPair::new(PairFields { restitution: e, static_friction: mu, rolling_friction: mu_r, surface_energy_j_m2: gamma, cohesion, ..PairFields::default() }).unwrap());
         for &(x, v, w, r) in &[a, b] {
             builder.add_sphere(SphereSpec::at_rest(x, r, m).with_velocity(v).with_angular_velocity(w));
         }
         builder.add_wall(Wall::new(WallShape::plane(Vector3::zeros(), Vector3::z()).unwrap(), m));
-        builder.set_interaction(m, m, InteractionPair::new(e, mu, mu_r, gamma, cohesion).unwrap());
+        builder.set_interaction(m, m, InteractionPair::new(PairFields { restitution: e, static_friction: mu, rolling_friction: mu_r, surface_energy_j_m2: gamma, cohesion, ..PairFields::default() }).unwrap());
         builder.gravity(Vector3::new(0.0, 0.0, -9.81)).max_impact_velocity(2.0);
         // A tenth of the smallest Rayleigh step, as the paper does.
         let r_min = a.3.min(b.3);

@@ -21,7 +21,6 @@ mod plane;
 
 use nalgebra::Vector3;
 use plane::{G, RestingSphere, glass, resting_sphere, sphere_on_plane, state, tilt};
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::hertz::{damping_beta, damping_coefficient};
 use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
 use sandfish::engine::contact::rolling::{
@@ -29,6 +28,7 @@ use sandfish::engine::contact::rolling::{
     liggghts_epsd2_rolling_torque, relative_spin_rolling_torque, rvd_rolling_torque,
 };
 use sandfish::engine::contact::{CohesionModel, ContactParams};
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::effective_shear_modulus;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::timestep::{
@@ -44,7 +44,15 @@ const MU_R: f64 = 0.1;
 const E: f64 = 0.5;
 
 fn rolling_pair() -> InteractionPair {
-    InteractionPair::new(E, MU_S, MU_R, 0.0, CohesionModel::None).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: E,
+        static_friction: MU_S,
+        rolling_friction: MU_R,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 fn resting() -> RestingSphere {

@@ -15,10 +15,10 @@ mod plane;
 use nalgebra::Vector3;
 use plane::{G, RestingSphere, glass, resting_sphere, sphere_on_plane};
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
 use sandfish::engine::contact::twisting::{
     TwistingContact, TwistingResistance, marshall_twisting_torque, twist_rate,
 };
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::timestep::rayleigh_time_step;
 use sandfish::engine::world::{World, WorldBuilder};
@@ -37,7 +37,15 @@ fn dt() -> f64 {
 /// The sphere on the plane, twisting at `spin` about the normal, with `restitution` and no
 /// rolling friction (so that only the twisting law acts on the spin).
 fn twisting_sphere(spin: f64, restitution: f64, model: TwistingResistance) -> World {
-    let pair = InteractionPair::new(restitution, MU_S, 0.0, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution,
+        static_friction: MU_S,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let mut world = sphere_on_plane(
         glass(),
         pair,
@@ -194,7 +202,15 @@ fn a_pair_twisting_against_each_other_exchanges_equal_and_opposite_torques() {
     let build = |w_i: f64, w_j: f64| {
         let mut b = WorldBuilder::new();
         let m = b.add_material(mat);
-        let pair = InteractionPair::new(0.5, MU_S, 0.0, 0.0, CohesionModel::None).unwrap();
+        let pair = InteractionPair::new(PairFields {
+            restitution: 0.5,
+            static_friction: MU_S,
+            rolling_friction: 0.0,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap();
         b.set_interaction(m, m, pair);
         for (x, w) in [(-R + 1e-7, w_i), (R - 1e-7, w_j)] {
             b.add_sphere(

@@ -16,9 +16,9 @@ use std::time::Instant;
 use nalgebra::Vector3;
 
 use crate::engine::contact::CohesionModel;
-use crate::engine::contact::InteractionPair;
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
+use crate::engine::contact::{InteractionPair, PairFields};
 use crate::engine::error::{Result, SandfishError};
 use crate::engine::io::write_atomically;
 use crate::engine::material::Material;
@@ -149,8 +149,24 @@ fn pairs(jkr: bool, friction: Option<(f64, f64)>) -> (InteractionPair, Interacti
     // Table 9: particle–particle e 0.187, μs 0.54, μr 0.462; particle–steel e 0.355, μs 0.7, μr 0.5.
     let (pp, pw) = friction.map_or(((0.54, 0.462), (0.7, 0.5)), |f| (f, f));
     // The overrides are the constants above, all finite and >= 0.
-    let soil = InteractionPair::new(0.187, pp.0, pp.1, gamma, model).expect("Table 9 pair");
-    let steel = InteractionPair::new(0.355, pw.0, pw.1, gamma, model).expect("Table 9 pair");
+    let soil = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: pp.0,
+        rolling_friction: pp.1,
+        surface_energy_j_m2: gamma,
+        cohesion: model,
+        ..PairFields::default()
+    })
+    .expect("Table 9 pair");
+    let steel = InteractionPair::new(PairFields {
+        restitution: 0.355,
+        static_friction: pw.0,
+        rolling_friction: pw.1,
+        surface_energy_j_m2: gamma,
+        cohesion: model,
+        ..PairFields::default()
+    })
+    .expect("Table 9 pair");
     (soil, steel)
 }
 

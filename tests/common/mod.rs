@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::integrator::Integrator;
 use sandfish::engine::material::Material;
 use sandfish::engine::particles::SphereSpec;
@@ -28,7 +28,15 @@ pub fn steel() -> Material {
 
 /// Frictionless, non-cohesive pair with restitution `e`.
 pub fn pair(e: f64) -> InteractionPair {
-    InteractionPair::new(e, 0.0, 0.0, 0.0, CohesionModel::None).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: e,
+        static_friction: 0.0,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 /// What an impact did.

@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
-use sandfish::engine::contact::InteractionPair;
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::integrator::Integrator;
 use sandfish::engine::material::{Material, effective_young_modulus};
 use sandfish::engine::particles::SphereSpec;
@@ -114,7 +114,15 @@ pub struct ImpactRecord {
 }
 
 fn pair(e: f64, mu: f64) -> InteractionPair {
-    InteractionPair::new(e, mu, 0.0, 0.0, CohesionModel::None).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: e,
+        static_friction: mu,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 /// Runs from first touch (overlap exactly 0 at t = 0) to separation. `overlap` and `normal_force`

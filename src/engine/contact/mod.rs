@@ -13,7 +13,7 @@ pub mod pair;
 pub mod rolling;
 pub mod twisting;
 
-pub use pair::InteractionPair;
+pub use pair::{InteractionPair, PairFields};
 
 use crate::engine::material::{
     Material, effective_mass, effective_radius, effective_shear_modulus, effective_young_modulus,
@@ -22,9 +22,10 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Which cohesion law acts between a pair.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub enum CohesionModel {
     /// No cohesion: plain Hertz–Mindlin.
+    #[default]
     None,
     /// EDEM's "Hertz–Mindlin with JKR" (version 1): non-hysteretic, the same curve on approach
     /// and retreat, attraction from the gap δ_c.

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 /// Properties of a pair of materials (Table 9's "particle–particle" and "particle–steel" rows).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "InteractionPairFields")]
+#[serde(try_from = "PairFields")]
 pub struct InteractionPair {
     /// Coefficient of restitution e, in (0, 1].
     pub restitution: f64,
@@ -25,27 +25,29 @@ pub struct InteractionPair {
     pub cohesion: CohesionModel,
 }
 
-/// Unvalidated mirror of [`InteractionPair`], the target of deserialisation.
-#[derive(Deserialize)]
+/// The named fields of an [`InteractionPair`], unvalidated: the argument of
+/// [`InteractionPair::new`] and the target of deserialisation. `Default` gives zero coefficients
+/// and no cohesion, so a call names what it sets:
+/// `PairFields { restitution: 0.5, static_friction: 0.3, ..PairFields::default() }`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct InteractionPairFields {
-    restitution: f64,
-    static_friction: f64,
-    rolling_friction: f64,
-    surface_energy_j_m2: f64,
-    cohesion: CohesionModel,
+pub struct PairFields {
+    /// Coefficient of restitution e, in (0, 1].
+    pub restitution: f64,
+    /// Coefficient of static friction μ_s, ≥ 0.
+    pub static_friction: f64,
+    /// Coefficient of rolling friction μ_r, ≥ 0.
+    pub rolling_friction: f64,
+    /// JKR surface energy γ (J/m²), ≥ 0.
+    pub surface_energy_j_m2: f64,
+    /// Cohesion law.
+    pub cohesion: CohesionModel,
 }
 
-impl TryFrom<InteractionPairFields> for InteractionPair {
+impl TryFrom<PairFields> for InteractionPair {
     type Error = SandfishError;
-    fn try_from(f: InteractionPairFields) -> Result<Self> {
-        InteractionPair::new(
-            f.restitution,
-            f.static_friction,
-            f.rolling_friction,
-            f.surface_energy_j_m2,
-            f.cohesion,
-        )
+    fn try_from(fields: PairFields) -> Result<Self> {
+        InteractionPair::new(fields)
     }
 }
 
@@ -53,13 +55,14 @@ impl InteractionPair {
     /// A validated pair: 0 < e ≤ 1, μ_s ≥ 0, μ_r ≥ 0, γ ≥ 0 (all finite).
     ///
     /// e = 0 is excluded because β = ln e / √(ln² e + π²) needs ln e finite (β → −1 as e → 0).
-    pub fn new(
-        restitution: f64,
-        static_friction: f64,
-        rolling_friction: f64,
-        surface_energy_j_m2: f64,
-        cohesion: CohesionModel,
-    ) -> Result<Self> {
+    pub fn new(fields: PairFields) -> Result<Self> {
+        let PairFields {
+            restitution,
+            static_friction,
+            rolling_friction,
+            surface_energy_j_m2,
+            cohesion,
+        } = fields;
         if !(restitution > 0.0 && restitution <= 1.0) {
             return Err(SandfishError::invalid(
                 "restitution",

@@ -14,7 +14,7 @@ use nalgebra::{Rotation3, Unit, Vector3};
 use std::path::{Path, PathBuf};
 
 use crate::engine::contact::CohesionModel;
-use crate::engine::contact::InteractionPair;
+use crate::engine::contact::{InteractionPair, PairFields};
 use crate::engine::factory::{
     FillSpec, FillTarget, Region, SizeClass, SizeDistribution, fill_region,
 };
@@ -174,13 +174,14 @@ impl Scenario {
                 CohesionName::JkrEdem => CohesionModel::JkrEdem,
                 CohesionName::JkrHysteretic => CohesionModel::JkrHysteretic,
             };
-            let pair = InteractionPair::new(
-                e.restitution,
-                e.static_friction,
-                e.rolling_friction,
-                e.surface_energy_j_m2,
+            let pair = InteractionPair::new(PairFields {
+                restitution: e.restitution,
+                static_friction: e.static_friction,
+                rolling_friction: e.rolling_friction,
+                surface_energy_j_m2: e.surface_energy_j_m2,
                 cohesion,
-            )
+                ..PairFields::default()
+            })
             .map_err(|err| at(&path, err))?;
             pairs.push((a, b, pair));
         }

@@ -15,10 +15,10 @@ use nalgebra::Vector3;
 use crate::engine::coarse_grain::{
     CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain,
 };
-use crate::engine::contact::InteractionPair;
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
 use crate::engine::contact::{CohesionModel, ContactParams, JkrFrictionLoad};
+use crate::engine::contact::{InteractionPair, PairFields};
 use crate::engine::factory::{FillSpec, FillTarget, Region, fill_region};
 use crate::engine::material::Material;
 use crate::engine::record::vtk::particles_vtk;
@@ -204,13 +204,14 @@ impl ReposeFactors {
             (true, ReposeJkr::JkrEdem) => CohesionModel::JkrEdem,
             (true, ReposeJkr::JkrHysteretic) => CohesionModel::JkrHysteretic,
         };
-        InteractionPair::new(
-            self.restitution_pp,
-            self.static_friction_pp,
-            self.rolling_friction_pp,
-            gamma,
+        InteractionPair::new(PairFields {
+            restitution: self.restitution_pp,
+            static_friction: self.static_friction_pp,
+            rolling_friction: self.rolling_friction_pp,
+            surface_energy_j_m2: gamma,
             cohesion,
-        )
+            ..PairFields::default()
+        })
     }
 
     /// Particle–steel pair: no cohesion. Table 4 lists JKR (K) as the "physical interaction
@@ -219,13 +220,14 @@ impl ReposeFactors {
     /// 1.5πγR ≈ 100× their weight at 3 mm, γ = 4 J/m²) are carried up with it and the column
     /// never collapses (docs/repose.md).
     fn pair_pw(&self) -> Result<InteractionPair> {
-        InteractionPair::new(
-            self.restitution_pw,
-            self.static_friction_pw,
-            self.rolling_friction_pw,
-            0.0,
-            CohesionModel::None,
-        )
+        InteractionPair::new(PairFields {
+            restitution: self.restitution_pw,
+            static_friction: self.static_friction_pw,
+            rolling_friction: self.rolling_friction_pw,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
     }
 }
 

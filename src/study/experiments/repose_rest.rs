@@ -178,7 +178,7 @@ impl SteadyShape {
 mod tests {
     use super::*;
     use crate::engine::contact::CohesionModel;
-    use crate::engine::contact::InteractionPair;
+    use crate::engine::contact::{InteractionPair, PairFields};
     use crate::engine::material::Material;
     use crate::engine::particles::SphereSpec;
     use crate::engine::world::WorldBuilder;
@@ -196,7 +196,15 @@ mod tests {
         b.set_interaction(
             s,
             s,
-            InteractionPair::new(0.5, 0.5, 0.0, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.5,
+                static_friction: 0.5,
+                rolling_friction: 0.0,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.add_sphere(SphereSpec::at_rest(Vector3::zeros(), r, s));
         b.add_sphere(

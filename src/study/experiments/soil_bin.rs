@@ -16,7 +16,7 @@ use crate::engine::coarse_grain::{
     CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain,
 };
 use crate::engine::contact::CohesionModel;
-use crate::engine::contact::InteractionPair;
+use crate::engine::contact::{InteractionPair, PairFields};
 use crate::engine::factory::{FillSpec, FillTarget, Region, SizeDistribution, fill_region};
 use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
@@ -112,20 +112,22 @@ impl SoilBinSpec {
         )?;
         // Table 9: particle–particle e 0.187, μs 0.54, μr 0.462; particle–steel e 0.355, μs 0.7,
         // μr 0.5; EDEM's Hertz–Mindlin with JKR.
-        let soil_soil = InteractionPair::new(
-            0.187,
-            0.54,
-            0.462,
-            scaled.surface_energy_pp_j_m2,
-            CohesionModel::JkrEdem,
-        )?;
-        let soil_steel = InteractionPair::new(
-            0.355,
-            0.7,
-            0.5,
-            scaled.surface_energy_pw_j_m2,
-            CohesionModel::JkrEdem,
-        )?;
+        let soil_soil = InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: scaled.surface_energy_pp_j_m2,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })?;
+        let soil_steel = InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: scaled.surface_energy_pw_j_m2,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })?;
         Ok(SoilModel {
             soil,
             steel,
