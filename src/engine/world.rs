@@ -136,19 +136,22 @@ impl WorldBuilder {
         self
     }
 
-    /// How rolling resistance is applied (default: the constraint form).
+    /// The rolling-resistance form of every pair that names none of its own
+    /// ([`InteractionPair::rolling_resistance`]; default: the constraint form).
     pub fn rolling_resistance(&mut self, model: rolling::RollingResistance) -> &mut Self {
         self.rolling_resistance = model;
         self
     }
 
-    /// Whether contacts resist a relative twist about their normal (default: none, as EDEM).
+    /// The twisting law of every pair that names none of its own
+    /// ([`InteractionPair::twisting_resistance`]; default: none, as EDEM).
     pub fn twisting_resistance(&mut self, model: twisting::TwistingResistance) -> &mut Self {
         self.twisting_resistance = model;
         self
     }
 
-    /// The load friction and rolling resistance act with under JKR (default: F_JKR + 2F_c,
+    /// The load friction and rolling resistance act with under JKR, for every pair that names
+    /// none of its own ([`InteractionPair::jkr_friction_load`]; default: F_JKR + 2F_c,
     /// [`contact::JkrFrictionLoad`]).
     pub fn jkr_friction_load(&mut self, rule: contact::JkrFrictionLoad) -> &mut Self {
         self.jkr_friction_load = rule;
@@ -310,8 +313,7 @@ impl WorldBuilder {
                 "finite and > 0",
             ));
         }
-        let spring = self.rolling_resistance.is_spring();
-        tables.check_time_step(dt, v, spring, &particles, &self.walls)?;
+        tables.check_time_step(dt, v, self.rolling_resistance, &particles, &self.walls)?;
 
         let cutoff = particle_range + skin_m;
         let (lo, hi) = match self.domain {
@@ -395,42 +397,47 @@ impl MaterialTables {
     fn particle_params(&self, p: &Particles, i: usize, j: usize) -> ContactParams {
         let (mi, mj) = (p.material[i] as usize, p.material[j] as usize);
         // Validated in `WorldBuilder::build` for every material pair in use.
-        let pair = self.pairs[mi * self.materials.len() + mj].as_ref();
+        let pair = self.pairs[mi * self.materials.len() + mj]
+            .as_ref()
+            .expect("interaction table checked at build");
         ContactParams::between_particles(
             &self.materials[mi],
             &self.materials[mj],
-            pair.expect("interaction table checked at build"),
+            pair,
             p.radius[i],
             p.mass[i],
             p.radius[j],
             p.mass[j],
         )
-        .with_jkr_friction_load(self.jkr_friction_load)
+        .with_jkr_friction_load(pair.jkr_friction_load.unwrap_or(self.jkr_friction_load))
     }
 
     /// Parameters of a new particle–wall contact.
     fn wall_params(&self, p: &Particles, i: usize, wall_material: usize) -> ContactParams {
         let mi = p.material[i] as usize;
-        let pair = self.pairs[mi * self.materials.len() + wall_material].as_ref();
+        let pair = self.pairs[mi * self.materials.len() + wall_material]
+            .as_ref()
+            .expect("interaction table checked at build");
         ContactParams::particle_wall(
             &self.materials[mi],
             &self.materials[wall_material],
-            pair.expect("interaction table checked at build"),
+            pair,
             p.radius[i],
             p.mass[i],
         )
-        .with_jkr_friction_load(self.jkr_friction_load)
+        .with_jkr_friction_load(pair.jkr_friction_load.unwrap_or(self.jkr_friction_load))
     }
 
     /// Refuses a step above the stability bound of the stiffest contact that can occur: for
     /// every material pair in use, between the smallest spheres of each material and between
-    /// those and every wall (the bound scales with the radius, so the smallest is stiffest);
-    /// `rolling_spring`: a spring rolling form is in use ([`timestep::stable_time_step_for`]).
+    /// those and every wall (the bound scales with the radius, so the smallest is stiffest),
+    /// shortened for the pairs whose rolling form (their own, or `default_form`) is a spring
+    /// ([`timestep::stable_time_step_for`]).
     fn check_time_step(
         &self,
         dt: f64,
         max_impact_velocity: f64,
-        rolling_spring: bool,
+        default_form: rolling::RollingResistance,
         particles: &Particles,
         walls: &[Wall],
     ) -> Result<()> {
@@ -451,26 +458,30 @@ impl MaterialTables {
                 let Some((rb, mb)) = sb else {
                     continue;
                 };
+                let pair = self.pair(a, b)?;
                 let params = ContactParams::between_particles(
                     &self.materials[a],
                     &self.materials[b],
-                    self.pair(a, b)?,
+                    pair,
                     ra,
                     ma,
                     rb,
                     mb,
                 );
-                timestep::check_time_step_for(dt, &params, max_impact_velocity, rolling_spring)?;
+                let spring = pair.rolling_form(default_form).is_spring();
+                timestep::check_time_step_for(dt, &params, max_impact_velocity, spring)?;
             }
             for w in walls {
+                let pair = self.pair(a, w.material)?;
                 let params = ContactParams::particle_wall(
                     &self.materials[a],
                     &self.materials[w.material],
-                    self.pair(a, w.material)?,
+                    pair,
                     ra,
                     ma,
                 );
-                timestep::check_time_step_for(dt, &params, max_impact_velocity, rolling_spring)?;
+                let spring = pair.rolling_form(default_form).is_spring();
+                timestep::check_time_step_for(dt, &params, max_impact_velocity, spring)?;
             }
         }
         Ok(())
@@ -519,11 +530,41 @@ struct Scratch {
     permute: PermuteScratch,
     surface: Vec<(FeatureKey, SurfaceContact)>,
     /// Per particle slot, the summed rolling capacity Σ μ_r N R of its contacts this step (N·m).
-    rolling_capacity: Vec<f64>,
-    /// Per particle slot, the rolling-resistance torque applied this step (N·m).
-    rolling_torque: Vec<Vector3<f64>>,
+    rolling_capacity: Vec<RollingCapacity>,
+    /// Per particle slot, the rolling-resistance torques applied this step (N·m): of the
+    /// constraint form, of the explicit form.
+    rolling_torque: Vec<(Vector3<f64>, Vector3<f64>)>,
     /// Per entry of `wall_contacts.current`, that contact's rolling capacity on the particle.
-    wall_rolling_capacity: Vec<f64>,
+    wall_rolling_capacity: Vec<RollingCapacity>,
+}
+
+/// Rolling capacity Σ μ_r N R (N·m) of contacts whose form the World applies per particle,
+/// split by that form: `constraint` for [`rolling::RollingResistance::Constraint`], `explicit`
+/// for [`rolling::RollingResistance::ExplicitTorque`]. The per-contact forms add to neither.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct RollingCapacity {
+    constraint: f64,
+    explicit: f64,
+}
+
+impl RollingCapacity {
+    /// One contact's capacity `capacity` under `form`.
+    #[inline]
+    fn of(form: rolling::RollingResistance, capacity: f64) -> Self {
+        let mut c = RollingCapacity::default();
+        c.add(form, capacity);
+        c
+    }
+
+    /// Adds one contact's capacity under `form`.
+    #[inline]
+    fn add(&mut self, form: rolling::RollingResistance, capacity: f64) {
+        match form {
+            rolling::RollingResistance::Constraint => self.constraint += capacity,
+            rolling::RollingResistance::ExplicitTorque => self.explicit += capacity,
+            _ => {}
+        }
+    }
 }
 
 /// A DEM world of spheres and walls.
@@ -541,9 +582,9 @@ pub struct World {
     time: f64,
     steps: u64,
     integrator: Integrator,
-    /// How rolling resistance is applied (`contact::rolling`).
+    /// The rolling form of contacts whose pair names none (`contact::rolling`).
     rolling_resistance: rolling::RollingResistance,
-    /// Whether contacts resist a relative twist (`contact::twisting`).
+    /// The twisting law of contacts whose pair names none (`contact::twisting`).
     twisting_resistance: twisting::TwistingResistance,
     neighbour: NeighbourSettings,
     max_overlap_fraction: f64,
@@ -743,7 +784,9 @@ impl World {
             *t = Vector3::zeros();
         }
         self.scratch.rolling_capacity.clear();
-        self.scratch.rolling_capacity.resize(p.len(), 0.0);
+        self.scratch
+            .rolling_capacity
+            .resize(p.len(), RollingCapacity::default());
     }
 
     /// Rolling resistance as a per-particle constraint (`contact::rolling`, derivation in
@@ -757,47 +800,48 @@ impl World {
         let p = &mut self.particles;
         let s = &mut self.scratch;
         let wall_contacts = &self.wall_contacts.current;
-        for (c, &capacity) in wall_contacts.iter().zip(&s.wall_rolling_capacity) {
-            s.rolling_capacity[c.particle as usize] += capacity;
+        for (c, capacity) in wall_contacts.iter().zip(&s.wall_rolling_capacity) {
+            let total = &mut s.rolling_capacity[c.particle as usize];
+            total.constraint += capacity.constraint;
+            total.explicit += capacity.explicit;
         }
         s.rolling_torque.clear();
-        s.rolling_torque.resize(p.len(), Vector3::zeros());
-        for (i, &capacity) in s.rolling_capacity.iter().enumerate() {
-            if capacity > 0.0 {
-                let tau = match self.rolling_resistance {
-                    rolling::RollingResistance::Constraint => {
-                        let spin = rolling::predicted_spin(
-                            p.angular_velocity[i],
-                            p.torque[i],
-                            p.inv_inertia[i],
-                            spin_horizon,
-                        );
-                        rolling::rolling_resistance_torque(
-                            capacity,
-                            spin,
-                            p.inertia[i],
-                            spin_horizon,
-                        )
-                    }
-                    rolling::RollingResistance::ExplicitTorque => {
-                        rolling::explicit_rolling_torque(capacity, p.angular_velocity[i])
-                    }
-                    // Applied contact by contact in the force loops, which report no capacity.
-                    rolling::RollingResistance::RelativeSpin
-                    | rolling::RollingResistance::Rvd
-                    | rolling::RollingResistance::RelativeSpinSpring
-                    | rolling::RollingResistance::LiggghtsEpsd2
-                    | rolling::RollingResistance::RvdSpring => Vector3::zeros(),
-                };
+        s.rolling_torque
+            .resize(p.len(), (Vector3::zeros(), Vector3::zeros()));
+        for (i, capacity) in s.rolling_capacity.iter().enumerate() {
+            if capacity.explicit > 0.0 {
+                let tau =
+                    rolling::explicit_rolling_torque(capacity.explicit, p.angular_velocity[i]);
                 p.torque[i] += tau;
-                s.rolling_torque[i] = tau;
+                s.rolling_torque[i].1 = tau;
+            }
+            if capacity.constraint > 0.0 {
+                let spin = rolling::predicted_spin(
+                    p.angular_velocity[i],
+                    p.torque[i],
+                    p.inv_inertia[i],
+                    spin_horizon,
+                );
+                let tau = rolling::rolling_resistance_torque(
+                    capacity.constraint,
+                    spin,
+                    p.inertia[i],
+                    spin_horizon,
+                );
+                p.torque[i] += tau;
+                s.rolling_torque[i].0 = tau;
             }
         }
-        for (c, &capacity) in wall_contacts.iter().zip(&s.wall_rolling_capacity) {
-            if capacity > 0.0 {
-                let i = c.particle as usize;
-                let share = capacity / s.rolling_capacity[i];
-                self.wall_load[c.wall as usize].1 -= s.rolling_torque[i] * share;
+        for (c, capacity) in wall_contacts.iter().zip(&s.wall_rolling_capacity) {
+            let i = c.particle as usize;
+            let load = &mut self.wall_load[c.wall as usize].1;
+            if capacity.constraint > 0.0 {
+                let share = capacity.constraint / s.rolling_capacity[i].constraint;
+                *load -= s.rolling_torque[i].0 * share;
+            }
+            if capacity.explicit > 0.0 {
+                let share = capacity.explicit / s.rolling_capacity[i].explicit;
+                *load -= s.rolling_torque[i].1 * share;
             }
         }
         for (wall, load) in self.walls.iter_mut().zip(&self.wall_load) {
@@ -816,8 +860,8 @@ impl World {
         let list = &self.list;
         let store = &mut self.pair_contacts;
         let capacity = &mut self.scratch.rolling_capacity;
-        let form = self.rolling_resistance;
-        let twist = self.twisting_resistance.is_active();
+        let default_form = self.rolling_resistance;
+        let default_twist = self.twisting_resistance;
         let p = &mut self.particles;
         for i in 0..p.len() {
             let (xi, vi, wi, ri) = (
@@ -828,7 +872,7 @@ impl World {
             );
             let mut force_i = Vector3::zeros();
             let mut torque_i = Vector3::zeros();
-            let mut rolling_i = 0.0;
+            let mut rolling_i = RollingCapacity::default();
             for k in list.start[i] as usize..list.start[i + 1] as usize {
                 let j = list.partner[k] as usize;
                 let d = xi - p.position[j];
@@ -891,6 +935,8 @@ impl World {
                 };
                 let contact = &mut store.active[store.slot[k] as usize];
                 let f = contact::evaluate(&geom, &contact.params, &mut contact.history, dt);
+                let form = contact.params.rolling_form(default_form);
+                let twist = contact.params.twisting_law(default_twist).is_active();
                 force_i += f.force_on_i;
                 torque_i += f.torque_on_i;
                 p.force[j] -= f.force_on_i;
@@ -924,13 +970,14 @@ impl World {
                         p.torque[j] += tau_j;
                     }
                 } else {
-                    rolling_i += f.rolling_capacity_i;
-                    capacity[j] += f.rolling_capacity_j;
+                    rolling_i.add(form, f.rolling_capacity_i);
+                    capacity[j].add(form, f.rolling_capacity_j);
                 }
             }
             p.force[i] += force_i;
             p.torque[i] += torque_i;
-            capacity[i] += rolling_i;
+            capacity[i].constraint += rolling_i.constraint;
+            capacity[i].explicit += rolling_i.explicit;
         }
         Ok(())
     }
@@ -948,8 +995,8 @@ impl World {
         let dt = self.dt;
         let max_range = self.wall_range_m;
         let overlap_limit = self.max_overlap_fraction;
-        let form = self.rolling_resistance;
-        let twist = self.twisting_resistance.is_active();
+        let default_form = self.rolling_resistance;
+        let default_twist = self.twisting_resistance;
         for wall in &mut self.walls {
             wall.shape.begin_force_pass();
         }
@@ -1027,6 +1074,8 @@ impl World {
                         branch_j: Vector3::zeros(),
                     };
                     let f = contact::evaluate(&geom, &contact.params, &mut contact.history, dt);
+                    let form = contact.params.rolling_form(default_form);
+                    let twist = contact.params.twisting_law(default_twist).is_active();
                     p.force[i] += f.force_on_i;
                     p.torque[i] += f.torque_on_i;
                     wall.shape.record_force(feature, &-f.force_on_i);
@@ -1046,7 +1095,7 @@ impl World {
                         load.1 -= tau;
                     }
                     if form.is_per_contact() {
-                        wall_rolling_capacity.push(0.0);
+                        wall_rolling_capacity.push(RollingCapacity::default());
                         if f.rolling_capacity_i > 0.0 {
                             let lever = branch_i.norm();
                             let rolling = rolling::RollingContact {
@@ -1066,7 +1115,7 @@ impl World {
                             load.1 -= tau;
                         }
                     } else {
-                        wall_rolling_capacity.push(f.rolling_capacity_i);
+                        wall_rolling_capacity.push(RollingCapacity::of(form, f.rolling_capacity_i));
                     }
                     current.push(WallContact {
                         particle: i as u32,
@@ -1219,34 +1268,40 @@ impl World {
         self.integrator
     }
 
-    /// How rolling resistance is applied.
+    /// The rolling form of contacts whose pair names none of its own.
     pub fn rolling_resistance(&self) -> rolling::RollingResistance {
         self.rolling_resistance
     }
 
-    /// Whether contacts resist a relative twist.
+    /// The twisting law of contacts whose pair names none of its own.
     pub fn twisting_resistance(&self) -> twisting::TwistingResistance {
         self.twisting_resistance
     }
 
-    /// Switches the twisting resistance from the next step on. A change of model sets every
-    /// contact's twist angle to zero, so a model switched on starts unwound. (The twisting
-    /// spring does not shorten the stable step: docs/time-step.md.)
+    /// Switches the twisting law of contacts whose pair names none of its own from the next
+    /// step on. A change of law sets those contacts' twist angles to zero, so a law switched on
+    /// starts unwound. (The twisting spring does not shorten the stable step: docs/time-step.md.)
     pub fn set_twisting_resistance(&mut self, model: twisting::TwistingResistance) {
         if model != self.twisting_resistance {
-            for c in &mut self.pair_contacts.active {
-                c.history.twist_angle = 0.0;
-            }
-            for c in &mut self.wall_contacts.current {
-                c.contact.history.twist_angle = 0.0;
+            let pair_contacts = self.pair_contacts.active.iter_mut();
+            let wall_contacts = self
+                .wall_contacts
+                .current
+                .iter_mut()
+                .map(|c| &mut c.contact);
+            for c in pair_contacts.chain(wall_contacts) {
+                if c.params.twisting_resistance.is_none() {
+                    c.history.twist_angle = 0.0;
+                }
             }
         }
         self.twisting_resistance = model;
     }
 
-    /// Switches how rolling resistance is applied from the next step on.
+    /// Switches the rolling form of contacts whose pair names none of its own from the next
+    /// step on.
     ///
-    /// The step is not re-checked: [`WorldBuilder::build`] checks it for the form it builds with,
+    /// The step is not re-checked: [`WorldBuilder::build`] checks it for the forms it builds with,
     /// and a spring form needs a step 1/1.259 of the others' bound
     /// ([`crate::engine::timestep::rolling_spring_frequency_factor`]).
     pub fn set_rolling_resistance(&mut self, model: rolling::RollingResistance) {

@@ -115,6 +115,14 @@ pub struct ContactParams {
     /// The load friction and rolling resistance act with under JKR ([`JkrFrictionLoad`]).
     #[serde(default)]
     pub jkr_friction_load: JkrFrictionLoad,
+    /// The pair's own rolling-resistance form ([`InteractionPair::rolling_resistance`]);
+    /// `None`: the world's ([`ContactParams::rolling_form`]).
+    #[serde(default)]
+    pub rolling_resistance: Option<rolling::RollingResistance>,
+    /// The pair's own twisting law ([`InteractionPair::twisting_resistance`]); `None`: the
+    /// world's ([`ContactParams::twisting_law`]).
+    #[serde(default)]
+    pub twisting_resistance: Option<twisting::TwistingResistance>,
 }
 
 impl ContactParams {
@@ -205,8 +213,27 @@ impl ContactParams {
             jkr_overlap_unit: scales.overlap_unit,
             jkr_force_unit: scales.force_unit,
             cutoff_overlap,
-            jkr_friction_load: JkrFrictionLoad::Thornton,
+            jkr_friction_load: pair.jkr_friction_load.unwrap_or_default(),
+            rolling_resistance: pair.rolling_resistance,
+            twisting_resistance: pair.twisting_resistance,
         }
+    }
+
+    /// The rolling form of this contact in a world whose default form is `default`: the pair's
+    /// own, or `default` when the pair names none.
+    #[inline]
+    pub fn rolling_form(&self, default: rolling::RollingResistance) -> rolling::RollingResistance {
+        self.rolling_resistance.unwrap_or(default)
+    }
+
+    /// The twisting law of this contact in a world whose default law is `default`: the pair's
+    /// own, or `default` when the pair names none.
+    #[inline]
+    pub fn twisting_law(
+        &self,
+        default: twisting::TwistingResistance,
+    ) -> twisting::TwistingResistance {
+        self.twisting_resistance.unwrap_or(default)
     }
 
     /// The same parameters with another JKR friction load ([`JkrFrictionLoad`]).

@@ -1,11 +1,20 @@
 //! The interaction pair: what a contact between two materials is made of, as LAMMPS
 //! `pair_style granular` chooses it per pair of atom types (`docs/contact-models.md`).
 //!
-//! Restitution, static and rolling friction, the JKR surface energy and the cohesion law. It
-//! validates on construction and on deserialisation, so a scenario file with a bad value is an
-//! error naming the field, never a panic later.
+//! Restitution, static and rolling friction, the JKR surface energy and the cohesion law, and the
+//! sub-models the pair's contacts use: the rolling-resistance form, the twisting law and the JKR
+//! friction load. A sub-model the pair does not name (`None`) is the world's default
+//! ([`crate::engine::world::WorldBuilder::rolling_resistance`] and its siblings), so two pairs
+//! in one world can differ while a world that names none keeps one form everywhere
+//! (`docs/contact-models.md` §Sub-models per pair; test: `tests/rolling_friction.rs`,
+//! `pairs_on_different_forms_match_single_form_worlds_contact_by_contact`).
+//!
+//! A pair validates on construction and on deserialisation, so a scenario file with a bad value
+//! is an error naming the field, never a panic later.
 
-use super::CohesionModel;
+use super::rolling::RollingResistance;
+use super::twisting::TwistingResistance;
+use super::{CohesionModel, JkrFrictionLoad};
 use crate::{Result, SandfishError};
 use serde::{Deserialize, Serialize};
 
@@ -23,11 +32,18 @@ pub struct InteractionPair {
     pub surface_energy_j_m2: f64,
     /// Cohesion law between the two materials.
     pub cohesion: CohesionModel,
+    /// The pair's rolling-resistance form; `None`: the world's, read at every step.
+    pub rolling_resistance: Option<RollingResistance>,
+    /// The pair's twisting law; `None`: the world's, read at every step.
+    pub twisting_resistance: Option<TwistingResistance>,
+    /// The load the pair's friction and rolling resistance act with under JKR; `None`: the
+    /// world's, taken when a contact forms.
+    pub jkr_friction_load: Option<JkrFrictionLoad>,
 }
 
 /// The named fields of an [`InteractionPair`], unvalidated: the argument of
 /// [`InteractionPair::new`] and the target of deserialisation. `Default` gives zero coefficients
-/// and no cohesion, so a call names what it sets:
+/// and no cohesion, and leaves every sub-model to the world, so a call names what it sets:
 /// `PairFields { restitution: 0.5, static_friction: 0.3, ..PairFields::default() }`.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -42,6 +58,15 @@ pub struct PairFields {
     pub surface_energy_j_m2: f64,
     /// Cohesion law.
     pub cohesion: CohesionModel,
+    /// Rolling-resistance form; `None`: the world's.
+    #[serde(default)]
+    pub rolling_resistance: Option<RollingResistance>,
+    /// Twisting law; `None`: the world's.
+    #[serde(default)]
+    pub twisting_resistance: Option<TwistingResistance>,
+    /// JKR friction load; `None`: the world's.
+    #[serde(default)]
+    pub jkr_friction_load: Option<JkrFrictionLoad>,
 }
 
 impl TryFrom<PairFields> for InteractionPair {
@@ -62,6 +87,9 @@ impl InteractionPair {
             rolling_friction,
             surface_energy_j_m2,
             cohesion,
+            rolling_resistance,
+            twisting_resistance,
+            jkr_friction_load,
         } = fields;
         if !(restitution > 0.0 && restitution <= 1.0) {
             return Err(SandfishError::invalid(
@@ -85,6 +113,14 @@ impl InteractionPair {
             rolling_friction,
             surface_energy_j_m2,
             cohesion,
+            rolling_resistance,
+            twisting_resistance,
+            jkr_friction_load,
         })
+    }
+
+    /// The rolling form of this pair's contacts in a world whose default form is `default`.
+    pub fn rolling_form(&self, default: RollingResistance) -> RollingResistance {
+        self.rolling_resistance.unwrap_or(default)
     }
 }

@@ -34,7 +34,7 @@ use crate::engine::world::World;
 use crate::{Result, SandfishError};
 
 /// Bump whenever the encoded types change shape (a field added to World, a new wall kind...).
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 const MAGIC: &[u8; 8] = b"SFCKPT\r\n";
 const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
