@@ -140,7 +140,7 @@ fn zero_load_radius_and_pulloff() {
 /// The load friction and rolling resistance act with (docs/contact-models.md §Coulomb): under
 /// `Thornton` N = F_JKR + 2F_c with F_c = 3πγR*, under `Net` N = max(F_JKR, 0), and both are the
 /// Hertz force without cohesion. Checked at rest (no damping term) through `sliding_limit` =
-/// μ_s N and `rolling_capacity_i` = μ_r N |branch_i|, at the zero-load radius a₀, in compression
+/// μ_s N and `rolling_capacity_on(branch_i)` = μ_r N |branch_i|, at the zero-load radius a₀, in compression
 /// and in tension.
 #[test]
 fn friction_load_is_thornton_or_the_net_force() {
@@ -158,7 +158,8 @@ fn friction_load_is_thornton_or_the_net_force() {
         // The rolling capacity is μ_r times the same load times the arm.
         let arm = g.branch_i.norm();
         assert!(
-            (f.rolling_capacity_i - mu_r * f.sliding_limit / mu_s * arm).abs() < 1e-15 * f_c * arm
+            (f.rolling_capacity_on(&g.branch_i) - mu_r * f.sliding_limit / mu_s * arm).abs()
+                < 1e-15 * f_c * arm
         );
         (f.normal_force, f.sliding_limit / mu_s)
     };

@@ -9,7 +9,7 @@ use sandfish::engine::contact::hertz::{
 };
 use sandfish::engine::contact::mindlin::{mindlin_tangential_update, rotate_onto_tangent_plane};
 use sandfish::engine::contact::rolling::{
-    predicted_spin, rolling_capacity, rolling_resistance_torque,
+    predicted_spin, rolling_capacity, rolling_load, rolling_resistance_torque,
 };
 use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, contact_persists, contact_range,
@@ -248,10 +248,10 @@ fn rolling_constraint_is_cdt_when_rolling_holds_at_rest_and_never_reverses() {
     // the stopping torque per unit spin I/h = 1e-6 N·m·s and the spins that C stops in one
     // horizon are |ω*| ≤ C h / I = 4.62 rad/s.
     let (mu_r, load, arm, inertia, h) = (0.462, 0.01, 1e-3, 1e-12, 1e-6);
-    let capacity = rolling_capacity(mu_r, load, arm);
+    let capacity = rolling_capacity(rolling_load(mu_r, load), arm);
     assert!(rel(capacity, 4.62e-6) < 1e-15);
     // A tensile load (JKR never gives one, but the clamp is the contract) has no capacity.
-    assert_eq!(rolling_capacity(mu_r, -1.0, arm), 0.0);
+    assert_eq!(rolling_capacity(rolling_load(mu_r, -1.0), arm), 0.0);
     let after = |omega: Vector3<f64>, other: Vector3<f64>| {
         let spin = predicted_spin(omega, other, 1.0 / inertia, h);
         let tau = rolling_resistance_torque(capacity, spin, inertia, h);
@@ -310,8 +310,13 @@ fn evaluate_reports_rolling_capacity_not_torque() {
     assert_eq!(f.torque_on_i, geom.branch_i.cross(&f.force_on_i));
     assert_eq!(f.torque_on_j, Vector3::zeros());
     // Capacity μ_r N |b_i| (lever r − δ in `wall_geometry`); round-off of three products.
-    assert!(rel(f.rolling_capacity_i, 0.5 * load(&p) * (r - overlap)) < 1e-14);
-    assert_eq!(f.rolling_capacity_j, 0.0);
+    assert!(
+        rel(
+            f.rolling_capacity_on(&geom.branch_i),
+            0.5 * load(&p) * (r - overlap)
+        ) < 1e-14
+    );
+    assert_eq!(f.rolling_capacity_on(&geom.branch_j), 0.0);
 
     // Two particles (radii r and 2r): each gets μ_r N times its own centre–contact distance.
     let pair = InteractionPair::new(PairFields {
@@ -333,10 +338,15 @@ fn evaluate_reports_rolling_capacity_not_torque() {
         branch_j: n * (2.0 * r - overlap / 2.0),
     };
     let f = evaluate(&geom, &p, &mut ContactHistory::default(), 1e-7);
-    assert!(rel(f.rolling_capacity_i, 0.462 * load(&p) * (r - overlap / 2.0)) < 1e-14);
     assert!(
         rel(
-            f.rolling_capacity_j,
+            f.rolling_capacity_on(&geom.branch_i),
+            0.462 * load(&p) * (r - overlap / 2.0)
+        ) < 1e-14
+    );
+    assert!(
+        rel(
+            f.rolling_capacity_on(&geom.branch_j),
             0.462 * load(&p) * (2.0 * r - overlap / 2.0)
         ) < 1e-14
     );
@@ -504,8 +514,8 @@ proptest! {
         let mut h = ContactHistory { tangential_displacement: xi - n * xi.dot(&n), jkr_bonded: true, ..Default::default() };
         let f = evaluate(&geom, &p, &mut h, 1.7e-6);
         prop_assert!(f.force_on_i.iter().chain(f.torque_on_i.iter()).chain(f.torque_on_j.iter()).all(|c| c.is_finite()));
-        prop_assert!(f.rolling_capacity_i.is_finite() && f.rolling_capacity_i >= 0.0);
-        prop_assert!(f.rolling_capacity_j.is_finite() && f.rolling_capacity_j >= 0.0);
+        prop_assert!(f.rolling_capacity_on(&geom.branch_i).is_finite() && f.rolling_capacity_on(&geom.branch_i) >= 0.0);
+        prop_assert!(f.rolling_capacity_on(&geom.branch_j).is_finite() && f.rolling_capacity_on(&geom.branch_j) >= 0.0);
         let f_t = f.force_on_i - n * f.force_on_i.dot(&n);
         // Normal force reported = normal component of the force (round-off of one dot product).
         prop_assert!((f.force_on_i.dot(&n) - f.normal_force).abs() <= 1e-12 * f.force_on_i.norm().max(1e-300));
@@ -627,8 +637,8 @@ proptest! {
         prop_assert!(close(rot * f1.torque_on_i, f2.torque_on_i));
         prop_assert!(close(rot * f1.torque_on_j, f2.torque_on_j));
         // Capacities are scalars: unchanged by the rotation to the same round-off.
-        prop_assert!((f1.rolling_capacity_i - f2.rolling_capacity_i).abs() <= 1e-12 * f1.rolling_capacity_i);
-        prop_assert!((f1.rolling_capacity_j - f2.rolling_capacity_j).abs() <= 1e-12 * f1.rolling_capacity_j);
+        prop_assert!((f1.rolling_capacity_on(&geom.branch_i) - f2.rolling_capacity_on(&turned.branch_i)).abs() <= 1e-12 * f1.rolling_capacity_on(&geom.branch_i));
+        prop_assert!((f1.rolling_capacity_on(&geom.branch_j) - f2.rolling_capacity_on(&turned.branch_j)).abs() <= 1e-12 * f1.rolling_capacity_on(&geom.branch_j));
         prop_assert!(close(rot * h1.tangential_displacement, h2.tangential_displacement));
     }
 }

@@ -22,7 +22,9 @@ use sandfish::engine::world::{World, WorldBuilder};
 const R: f64 = 0.005;
 /// Distance between the two groups' centres (m): far beyond any interaction range.
 const APART: f64 = 40.0 * R;
-const STEPS: u64 = 3000;
+const STEPS: u64 = 300;
+/// Steps between two comparisons.
+const CHUNK: u64 = 10;
 
 fn glass() -> Material {
     Material::new(48e9 / 2.4, 0.20, 2800.0).unwrap()
@@ -162,44 +164,52 @@ fn pairs_on_different_forms_match_single_form_worlds_contact_by_contact() {
         (RollingResistance::RvdSpring, TwistingResistance::Marshall),
     );
     let mut only_b = world(&[b], defaults);
-    for w in [&mut mixed, &mut only_a, &mut only_b] {
-        run(w);
+    // Checked every CHUNK steps: the side spheres' contact lasts a few hundred steps.
+    let mut a_contacts_seen = 0;
+    for _ in 0..STEPS / CHUNK {
+        for w in [&mut mixed, &mut only_a, &mut only_b] {
+            w.run(CHUNK).unwrap();
+        }
+        let (m, ma, mb) = (motion(&mixed), motion(&only_a), motion(&only_b));
+        assert_eq!(m.len(), ma.len() + mb.len());
+        assert_eq!(
+            m[..3],
+            ma[..],
+            "group A (spring, Marshall) against its own world"
+        );
+        assert_eq!(
+            m[3..],
+            mb[..],
+            "group B (world default) against its own world"
+        );
+        // Contact by contact: group A's spheres are ids 0..3, group B's 3..6 (0..3 alone).
+        let h = histories(&mixed);
+        let (ha, hb) = (histories(&only_a), histories(&only_b));
+        let shifted: Vec<_> = hb.iter().map(|&(i, j, c)| (i + 3, j + 3, c)).collect();
+        assert_eq!(h.len(), ha.len() + hb.len());
+        assert_eq!(h[..ha.len()], ha[..]);
+        assert_eq!(h[ha.len()..], shifted[..]);
+        // The forms really differ: A's contacts carry a rolling-spring torque and a twist, B's
+        // none.
+        assert!(ha.iter().all(|(_, _, c)| c.rolling_torque.norm() > 0.0));
+        assert!(ha.iter().all(|(_, _, c)| c.twist_angle != 0.0));
+        assert!(
+            hb.iter()
+                .all(|(_, _, c)| c.rolling_torque == Vector3::zeros() && c.twist_angle == 0.0)
+        );
+        a_contacts_seen += ha.len();
     }
-    let (m, ma, mb) = (motion(&mixed), motion(&only_a), motion(&only_b));
-    assert_eq!(m.len(), ma.len() + mb.len());
-    assert_eq!(
-        m[..3],
-        ma[..],
-        "group A (spring, Marshall) against its own world"
-    );
-    assert_eq!(
-        m[3..],
-        mb[..],
-        "group B (world default) against its own world"
-    );
-
-    // Contact by contact: group A's contacts are ids 0..3, group B's 3..6 (3..6 is 0..3 alone).
-    let h = histories(&mixed);
-    let (ha, hb) = (histories(&only_a), histories(&only_b));
-    let shifted: Vec<_> = hb.iter().map(|&(i, j, c)| (i + 3, j + 3, c)).collect();
-    assert!(ha.len() >= 2, "group A keeps its contacts: {ha:?}");
-    assert_eq!(h.len(), ha.len() + hb.len());
-    assert_eq!(h[..ha.len()], ha[..]);
-    assert_eq!(h[ha.len()..], shifted[..]);
-    // The forms really differ: A's contacts carry a rolling-spring torque and a twist, B's none.
-    assert!(ha.iter().all(|(_, _, c)| c.rolling_torque.norm() > 0.0));
-    assert!(ha.iter().all(|(_, _, c)| c.twist_angle != 0.0));
     assert!(
-        hb.iter()
-            .all(|(_, _, c)| c.rolling_torque == Vector3::zeros() && c.twist_angle == 0.0)
+        a_contacts_seen > 0,
+        "group A had no particle contact to compare"
     );
     // ... and so does the motion: group B in group A's world differs.
     let mut b_as_a = world(
         &[Group { x: 0.0, ..b }],
         (RollingResistance::RvdSpring, TwistingResistance::Marshall),
     );
-    run(&mut b_as_a);
-    assert_ne!(motion(&b_as_a), mb);
+    b_as_a.run(STEPS).unwrap();
+    assert_ne!(motion(&b_as_a), motion(&only_b));
 }
 
 #[test]

@@ -548,22 +548,27 @@ struct RollingCapacity {
 }
 
 impl RollingCapacity {
-    /// One contact's capacity `capacity` under `form`.
+    /// One contact's capacity `capacity` (N·m) under `form`.
     #[inline]
     fn of(form: rolling::RollingResistance, capacity: f64) -> Self {
-        let mut c = RollingCapacity::default();
-        c.add(form, capacity);
-        c
+        match form {
+            rolling::RollingResistance::Constraint => RollingCapacity {
+                constraint: capacity,
+                explicit: 0.0,
+            },
+            rolling::RollingResistance::ExplicitTorque => RollingCapacity {
+                constraint: 0.0,
+                explicit: capacity,
+            },
+            _ => RollingCapacity::default(),
+        }
     }
 
-    /// Adds one contact's capacity under `form`.
+    /// Adds `other` form by form.
     #[inline]
-    fn add(&mut self, form: rolling::RollingResistance, capacity: f64) {
-        match form {
-            rolling::RollingResistance::Constraint => self.constraint += capacity,
-            rolling::RollingResistance::ExplicitTorque => self.explicit += capacity,
-            _ => {}
-        }
+    fn add(&mut self, other: &RollingCapacity) {
+        self.constraint += other.constraint;
+        self.explicit += other.explicit;
     }
 }
 
@@ -776,6 +781,14 @@ impl World {
         Ok(())
     }
 
+    /// The sub-models of contacts whose pair names none of its own.
+    fn sub_model_defaults(&self) -> SubModelDefaults {
+        SubModelDefaults {
+            rolling: self.rolling_resistance,
+            twisting: self.twisting_resistance,
+        }
+    }
+
     /// Resets forces to m g, torques and rolling capacities to zero.
     fn apply_gravity(&mut self) {
         let p = &mut self.particles;
@@ -801,9 +814,7 @@ impl World {
         let s = &mut self.scratch;
         let wall_contacts = &self.wall_contacts.current;
         for (c, capacity) in wall_contacts.iter().zip(&s.wall_rolling_capacity) {
-            let total = &mut s.rolling_capacity[c.particle as usize];
-            total.constraint += capacity.constraint;
-            total.explicit += capacity.explicit;
+            s.rolling_capacity[c.particle as usize].add(capacity);
         }
         s.rolling_torque.clear();
         s.rolling_torque
@@ -858,10 +869,9 @@ impl World {
         let overlap_limit = self.max_overlap_fraction;
         let tables = &self.tables;
         let list = &self.list;
+        let defaults = self.sub_model_defaults();
         let store = &mut self.pair_contacts;
         let capacity = &mut self.scratch.rolling_capacity;
-        let default_form = self.rolling_resistance;
-        let default_twist = self.twisting_resistance;
         let p = &mut self.particles;
         for i in 0..p.len() {
             let (xi, vi, wi, ri) = (
@@ -934,50 +944,24 @@ impl World {
                     branch_j,
                 };
                 let contact = &mut store.active[store.slot[k] as usize];
-                let f = contact::evaluate(&geom, &contact.params, &mut contact.history, dt);
-                let form = contact.params.rolling_form(default_form);
-                let twist = contact.params.twisting_law(default_twist).is_active();
-                force_i += f.force_on_i;
-                torque_i += f.torque_on_i;
-                p.force[j] -= f.force_on_i;
-                p.torque[j] += f.torque_on_j;
-                if twist {
-                    let tau = twisting_torque(&f, wi, wj, n, dt, &mut contact.history.twist_angle);
-                    torque_i += tau;
-                    p.torque[j] -= tau;
-                }
-                if form.is_per_contact() {
-                    if f.rolling_capacity_i > 0.0 {
-                        let rolling = rolling::RollingContact {
-                            // μ_r N from the capacity μ_r N |branch_i| the contact law reports.
-                            friction_load: form.friction_load(
-                                f.rolling_capacity_i / geom.branch_i.norm(),
-                                contact.params.rolling_friction,
-                                f.normal_force,
-                            ),
-                            arm: ri * p.radius[j] / (ri + p.radius[j]),
-                            tangential_stiffness: f.tangential_stiffness,
-                            normal: n,
-                            dt,
-                        };
-                        let (tau_i, tau_j) = form.pair_torques(
-                            &rolling,
-                            wi,
-                            wj,
-                            &mut contact.history.rolling_torque,
-                        );
-                        torque_i += tau_i;
-                        p.torque[j] += tau_j;
-                    }
-                } else {
-                    rolling_i.add(form, f.rolling_capacity_i);
-                    capacity[j].add(form, f.rolling_capacity_j);
-                }
+                let bodies = Bodies {
+                    spin_i: wi,
+                    spin_j: wj,
+                    radius_i: ri,
+                    radius_j: p.radius[j],
+                };
+                let x = interact(&geom, contact, &bodies, &defaults, dt);
+                force_i += x.law.force_on_i;
+                torque_i += x.law.torque_on_i;
+                p.force[j] -= x.law.force_on_i;
+                p.torque[j] += x.law.torque_on_j;
+                x.add_resistance_torques(&mut torque_i, &mut p.torque[j]);
+                rolling_i.add(&x.capacity_i);
+                capacity[j].add(&x.capacity_j);
             }
             p.force[i] += force_i;
             p.torque[i] += torque_i;
-            capacity[i].constraint += rolling_i.constraint;
-            capacity[i].explicit += rolling_i.explicit;
+            capacity[i].add(&rolling_i);
         }
         Ok(())
     }
@@ -995,8 +979,7 @@ impl World {
         let dt = self.dt;
         let max_range = self.wall_range_m;
         let overlap_limit = self.max_overlap_fraction;
-        let default_form = self.rolling_resistance;
-        let default_twist = self.twisting_resistance;
+        let defaults = self.sub_model_defaults();
         for wall in &mut self.walls {
             wall.shape.begin_force_pass();
         }
@@ -1073,50 +1056,21 @@ impl World {
                         branch_i,
                         branch_j: Vector3::zeros(),
                     };
-                    let f = contact::evaluate(&geom, &contact.params, &mut contact.history, dt);
-                    let form = contact.params.rolling_form(default_form);
-                    let twist = contact.params.twisting_law(default_twist).is_active();
-                    p.force[i] += f.force_on_i;
-                    p.torque[i] += f.torque_on_i;
-                    wall.shape.record_force(feature, &-f.force_on_i);
+                    let bodies = Bodies {
+                        spin_i: wi,
+                        spin_j: wall.motion.angular_velocity,
+                        radius_i: ri,
+                        radius_j: f64::INFINITY,
+                    };
+                    let x = interact(&geom, &mut contact, &bodies, &defaults, dt);
+                    p.force[i] += x.law.force_on_i;
+                    p.torque[i] += x.law.torque_on_i;
+                    wall.shape.record_force(feature, &-x.law.force_on_i);
                     let load = &mut self.wall_load[w];
-                    load.0 -= f.force_on_i;
-                    load.1 -= (point - wall.motion.pivot).cross(&f.force_on_i);
-                    if twist {
-                        let tau = twisting_torque(
-                            &f,
-                            wi,
-                            wall.motion.angular_velocity,
-                            n,
-                            dt,
-                            &mut contact.history.twist_angle,
-                        );
-                        p.torque[i] += tau;
-                        load.1 -= tau;
-                    }
-                    if form.is_per_contact() {
-                        wall_rolling_capacity.push(RollingCapacity::default());
-                        if f.rolling_capacity_i > 0.0 {
-                            let lever = branch_i.norm();
-                            let rolling = rolling::RollingContact {
-                                friction_load: form.friction_load(
-                                    f.rolling_capacity_i / lever,
-                                    contact.params.rolling_friction,
-                                    f.normal_force,
-                                ),
-                                arm: form.wall_arm(ri, lever),
-                                tangential_stiffness: f.tangential_stiffness,
-                                normal: n,
-                                dt,
-                            };
-                            let tau =
-                                form.wall_torque(&rolling, wi, &mut contact.history.rolling_torque);
-                            p.torque[i] += tau;
-                            load.1 -= tau;
-                        }
-                    } else {
-                        wall_rolling_capacity.push(RollingCapacity::of(form, f.rolling_capacity_i));
-                    }
+                    load.0 -= x.law.force_on_i;
+                    load.1 -= (point - wall.motion.pivot).cross(&x.law.force_on_i);
+                    x.add_resistance_torques(&mut p.torque[i], &mut load.1);
+                    wall_rolling_capacity.push(x.capacity_i);
                     current.push(WallContact {
                         particle: i as u32,
                         wall: w as u32,
@@ -1356,6 +1310,131 @@ impl World {
             }
         }
     }
+}
+
+/// The sub-models of contacts whose pair names none of its own.
+#[derive(Debug, Clone, Copy)]
+struct SubModelDefaults {
+    rolling: rolling::RollingResistance,
+    twisting: twisting::TwistingResistance,
+}
+
+/// The two bodies of a contact as the resistance torques see them.
+#[derive(Debug, Clone, Copy)]
+struct Bodies {
+    /// Spin ω_i of particle *i* (rad/s).
+    spin_i: Vector3<f64>,
+    /// Spin of body *j* (rad/s): particle *j*'s, or the wall's angular velocity.
+    spin_j: Vector3<f64>,
+    /// Radius of particle *i* (m).
+    radius_i: f64,
+    /// Radius of body *j* (m); `f64::INFINITY` for a wall.
+    radius_j: f64,
+}
+
+/// What one contact does to its two bodies in one step: the contact law's force and moments,
+/// and the torques and capacities of the pair's twisting law and rolling form.
+struct Interaction {
+    /// The contact law's answer.
+    law: contact::ContactForce,
+    /// Twisting torque on *i* (N·m); *j* receives the opposite.
+    twisting_on_i: Option<Vector3<f64>>,
+    /// Per-contact rolling torques (on *i*, on *j*) (N·m); at a wall, *j*'s is the reaction.
+    rolling: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// Rolling capacity on *i* of a per-particle form ([`RollingCapacity`]).
+    capacity_i: RollingCapacity,
+    /// Rolling capacity on *j* of a per-particle form; zero for a wall.
+    capacity_j: RollingCapacity,
+}
+
+impl Interaction {
+    /// Adds the twisting and then the per-contact rolling torques to the torque accumulators
+    /// of *i* and *j*, after the caller added the contact law's moments.
+    #[inline]
+    fn add_resistance_torques(&self, torque_i: &mut Vector3<f64>, torque_j: &mut Vector3<f64>) {
+        if let Some(tau) = self.twisting_on_i {
+            *torque_i += tau;
+            *torque_j -= tau;
+        }
+        if let Some((tau_i, tau_j)) = self.rolling {
+            *torque_i += tau_i;
+            *torque_j += tau_j;
+        }
+    }
+}
+
+/// One contact over one step, particle–particle or particle–wall: the contact law
+/// ([`contact::evaluate`]), the pair's twisting law ([`twisting_torque`]) and its rolling form,
+/// either applied here contact by contact ([`rolling::RollingResistance::pair_torques`], arm R*
+/// between particles, [`rolling::RollingResistance::wall_arm`] at a wall) or reported as the
+/// capacity μ_r N |branch| a per-particle form applies later. The law's μ_r N is multiplied by
+/// an arm once, here.
+#[inline]
+fn interact(
+    geom: &ContactGeometry,
+    contact: &mut ActiveContact,
+    bodies: &Bodies,
+    defaults: &SubModelDefaults,
+    dt: f64,
+) -> Interaction {
+    let law = contact::evaluate(geom, &contact.params, &mut contact.history, dt);
+    let params = &contact.params;
+    let history = &mut contact.history;
+    let form = params.rolling_form(defaults.rolling);
+    let twisting_on_i = params.twisting_law(defaults.twisting).is_active().then(|| {
+        twisting_torque(
+            &law,
+            bodies.spin_i,
+            bodies.spin_j,
+            geom.normal,
+            dt,
+            &mut history.twist_angle,
+        )
+    });
+    let at_wall = !bodies.radius_j.is_finite();
+    let mut x = Interaction {
+        law,
+        twisting_on_i,
+        rolling: None,
+        capacity_i: RollingCapacity::default(),
+        capacity_j: RollingCapacity::default(),
+    };
+    if !form.is_per_contact() {
+        x.capacity_i = RollingCapacity::of(form, law.rolling_capacity_on(&geom.branch_i));
+        if !at_wall {
+            x.capacity_j = RollingCapacity::of(form, law.rolling_capacity_on(&geom.branch_j));
+        }
+    } else if law.rolling_load > 0.0 {
+        let (ri, rj) = (bodies.radius_i, bodies.radius_j);
+        let arm = if at_wall {
+            form.wall_arm(ri, geom.branch_i.norm())
+        } else {
+            ri * rj / (ri + rj)
+        };
+        let rolling = rolling::RollingContact {
+            friction_load: form.friction_load(
+                law.rolling_load,
+                params.rolling_friction,
+                law.normal_force,
+            ),
+            arm,
+            tangential_stiffness: law.tangential_stiffness,
+            normal: geom.normal,
+            dt,
+        };
+        x.rolling = Some(if at_wall {
+            let tau = form.wall_torque(&rolling, bodies.spin_i, &mut history.rolling_torque);
+            (tau, -tau)
+        } else {
+            form.pair_torques(
+                &rolling,
+                bodies.spin_i,
+                bodies.spin_j,
+                &mut history.rolling_torque,
+            )
+        });
+    }
+    x
 }
 
 /// The Marshall twisting torque on *i* (N·m) of a contact that reports `force`, between bodies

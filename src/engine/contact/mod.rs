@@ -262,9 +262,10 @@ pub struct ContactHistory {
 
 /// What a contact does to its two bodies this step.
 ///
-/// The rolling-resistance torque is not part of it: it is a constraint on each particle's spin
-/// that depends on all of the particle's contacts and torques ([`rolling`]), so a contact only
-/// reports its rolling capacity on each body and the world applies the torque per particle.
+/// The rolling-resistance torque is not part of it: it depends on the pair's rolling form, and
+/// for the per-particle forms on all of a particle's contacts and torques ([`rolling`]), so a
+/// contact only reports the load μ_r N its rolling resistance acts with, and the world applies
+/// the torque with the form's lever arm.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactForce {
     /// Total contact force on *i* (N); *j* receives the opposite.
@@ -275,11 +276,10 @@ pub struct ContactForce {
     pub torque_on_j: Vector3<f64>,
     /// Signed normal force magnitude (N), positive in compression (for pressures and stresses).
     pub normal_force: f64,
-    /// Rolling capacity of this contact on *i* (N·m): μ_r N |branch_i|, the largest rolling
-    /// torque it can exert on *i* (exerted in full while *i* rolls).
-    pub rolling_capacity_i: f64,
-    /// Rolling capacity on *j* (N·m): μ_r N |branch_j|; zero for walls.
-    pub rolling_capacity_j: f64,
+    /// Rolling friction load μ_r N (N), N ≥ 0 the friction load of the normal law: the largest
+    /// rolling torque on a body is this times the body's lever arm
+    /// ([`ContactForce::rolling_capacity_on`]).
+    pub rolling_load: f64,
     /// Mindlin tangential stiffness S_t = 8G*a at this step's contact radius (N/m), for the
     /// rolling spring k_r = S_t R² of the spring forms ([`rolling::RollingContact`]).
     pub tangential_stiffness: f64,
@@ -298,13 +298,20 @@ impl ContactForce {
         torque_on_i: Vector3::new(0.0, 0.0, 0.0),
         torque_on_j: Vector3::new(0.0, 0.0, 0.0),
         normal_force: 0.0,
-        rolling_capacity_i: 0.0,
-        rolling_capacity_j: 0.0,
+        rolling_load: 0.0,
         tangential_stiffness: 0.0,
         contact_radius: 0.0,
         tangential_damping: 0.0,
         sliding_limit: 0.0,
     };
+
+    /// Rolling capacity of this contact on the body whose centre-to-contact vector is `branch`
+    /// (N·m): μ_r N |branch| ([`rolling::rolling_capacity`]), the largest rolling torque it can
+    /// exert on that body (exerted in full while the body rolls); zero on a wall (`branch` = 0).
+    #[inline]
+    pub fn rolling_capacity_on(&self, branch: &Vector3<f64>) -> f64 {
+        rolling::rolling_capacity(self.rolling_load, branch.norm())
+    }
 }
 
 /// The normal law's answer at one overlap: elastic force, contact radius and the load that
@@ -377,9 +384,10 @@ fn normal_state(
 ///
 /// Composition (EDEM Hertz–Mindlin [with JKR]): normal elastic force (Hertz or JKR) plus viscous
 /// damping −c_n v_n with c_n = −2√(5/6)β√(S_n m*), S_n = 2E*a; Mindlin tangential spring with
-/// S_t = 8G*a, damping −c_t v_t and Coulomb limit μ_s N; rolling capacity μ_r N R on each
-/// particle (the torque itself is applied per particle by the world, [`rolling`]). `history` is updated in place (spring displacement, JKR bond); when the pair no longer
-/// interacts it is reset to the default and the force is [`ContactForce::ZERO`].
+/// S_t = 8G*a, damping −c_t v_t and Coulomb limit μ_s N; rolling friction load μ_r N (the
+/// torque itself is applied by the world with the rolling form's arm, [`rolling`]). `history`
+/// is updated in place (spring displacement, JKR bond); when the pair stops interacting it is
+/// reset to the default and the force is [`ContactForce::ZERO`].
 #[inline]
 pub fn evaluate(
     geom: &ContactGeometry,
@@ -415,27 +423,12 @@ pub fn evaluate(
     history.tangential_displacement = tangential.displacement;
 
     let force_on_i = n * normal_force + tangential.force;
-    let (rolling_capacity_i, rolling_capacity_j) = if params.rolling_friction > 0.0 {
-        let capacity = |branch: &Vector3<f64>| {
-            rolling::rolling_capacity(params.rolling_friction, state.friction_load, branch.norm())
-        };
-        // Walls (R → ∞) do not spin: no capacity on j.
-        let on_j = if params.radius_j.is_finite() {
-            capacity(&geom.branch_j)
-        } else {
-            0.0
-        };
-        (capacity(&geom.branch_i), on_j)
-    } else {
-        (0.0, 0.0)
-    };
     ContactForce {
         force_on_i,
         torque_on_i: geom.branch_i.cross(&force_on_i),
         torque_on_j: geom.branch_j.cross(&(-force_on_i)),
         normal_force,
-        rolling_capacity_i,
-        rolling_capacity_j,
+        rolling_load: rolling::rolling_load(params.rolling_friction, state.friction_load),
         tangential_stiffness,
         contact_radius: state.contact_radius,
         tangential_damping,

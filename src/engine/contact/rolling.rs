@@ -3,9 +3,11 @@
 //! under a torque the contacts can hold (derivation: `docs/contact-models.md` §Rolling; tests:
 //! `tests/contact_laws.rs`, `tests/rolling_friction.rs`).
 //!
-//! The contact law only reports each contact's rolling capacity μ_r N R ([`rolling_capacity`]);
-//! the world sums the capacities of a particle's contacts and, once every other force and torque
-//! of the step is known, applies [`rolling_resistance_torque`] to the particle.
+//! The contact law only reports each contact's rolling friction load μ_r N ([`rolling_load`]);
+//! the world multiplies it once by the lever arm of the pair's form: for the per-particle forms
+//! it sums the capacities μ_r N R of a particle's contacts ([`rolling_capacity`]) and, once
+//! every other force and torque of the step is known, applies [`rolling_resistance_torque`] to
+//! the particle; the per-contact forms take μ_r N with their own arm ([`RollingContact`]).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -142,8 +144,9 @@ impl RollingResistance {
             .0
     }
 
-    /// The load μ_r N (N) the form's cap uses: `reported`, μ_r times the contact law's friction
-    /// load, for every form but [`RollingResistance::LiggghtsEpsd2`], which takes
+    /// The load μ_r N (N) the form's cap uses: `reported`, the contact law's
+    /// [`ContactForce::rolling_load`](super::ContactForce::rolling_load), for every form but
+    /// [`RollingResistance::LiggghtsEpsd2`], which takes
     /// μ_r |F_n| with the damped normal force `normal_force`, as LIGGGHTS does.
     pub fn friction_load(self, reported: f64, rolling_friction: f64, normal_force: f64) -> f64 {
         if self == Self::LiggghtsEpsd2 {
@@ -181,13 +184,19 @@ pub struct RollingContact {
     pub dt: f64,
 }
 
-/// Rolling capacity of one contact on one body (N·m): μ_r N R, the magnitude of EDEM's constant
-/// directional torque −μ_r N R ω̂ while the body rolls. `load` is the normal force N the
-/// friction acts with (clamped at 0), `lever_arm` the distance R from the body's centre to the
-/// contact point.
+/// Rolling friction load of one contact (N): μ_r N, with `load` the normal force N the friction
+/// acts with, clamped at 0.
 #[inline]
-pub fn rolling_capacity(rolling_friction: f64, load: f64, lever_arm: f64) -> f64 {
-    rolling_friction * load.max(0.0) * lever_arm
+pub fn rolling_load(rolling_friction: f64, load: f64) -> f64 {
+    rolling_friction * load.max(0.0)
+}
+
+/// Rolling capacity of one contact on one body (N·m): μ_r N R, the magnitude of EDEM's constant
+/// directional torque −μ_r N R ω̂ while the body rolls. `rolling_load` is μ_r N
+/// ([`rolling_load`]), `lever_arm` the distance R from the body's centre to the contact point.
+#[inline]
+pub fn rolling_capacity(rolling_load: f64, lever_arm: f64) -> f64 {
+    rolling_load * lever_arm
 }
 
 /// The spin the integrator will give a body if no rolling torque acts:

@@ -45,7 +45,7 @@ impl WallLoad {
     /// Add the reaction of one contact. `particle_centre` + `branch_i` is the contact point;
     /// `rolling_on_particle` is the contact's share of the particle's rolling-resistance torque
     /// (the world splits a particle's torque over its contacts in proportion to their rolling
-    /// capacities, [`ContactForce::rolling_capacity_i`]).
+    /// capacities, [`ContactForce::rolling_capacity_on`]).
     pub fn add_contact(
         &mut self,
         particle_centre: &Vector3<f64>,
@@ -261,7 +261,7 @@ mod tests {
             torque_on_i: Vector3::new(0.0, -1e-3, 0.0),
             torque_on_j: Vector3::zeros(),
             normal_force: 10.0,
-            rolling_capacity_i: 3e-4,
+            rolling_load: 0.3,
             ..ContactForce::ZERO
         };
         let rolling = Vector3::new(0.0, 0.0, 2e-4);
