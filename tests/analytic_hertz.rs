@@ -79,7 +79,7 @@ fn elastic_impact_matches_hertz() {
          energy rel {energy_err:.2e}",
         impact.max_overlap, h.max_overlap, impact.duration
     );
-    // Issue 3 tolerance 0.5 %; the time-step errors above are far smaller.
+    // The specification's tolerance 0.5 %; the time-step errors above are far smaller.
     assert!(overlap_err.abs() < 0.005);
     assert!(duration_err.abs() < 0.005);
     // Against the unrounded coefficient the only error is the step count: 2 dt/t_c = 0.06 %.

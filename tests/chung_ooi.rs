@@ -1,5 +1,5 @@
 //! Chung & Ooi (2011) impact-level benchmark tests 1–4 for DEM codes, with their published inputs,
-//! run in the World (issue 3, analytic verification item 6). References are Hertz theory
+//! run in the World (analytic verification item 6 of the specification). References are Hertz theory
 //! (tests 1–2), the restitution input (test 3) and rigid-body impact theory in gross sliding
 //! (test 4), derived in docs/verification.md §Chung–Ooi; figures: `cargo run --release --example
 //! chung_ooi_figures`. Inputs are converted to sandfish's G = E/(2(1+ν)); gravity is off, as in
@@ -44,7 +44,7 @@ fn check_against_hertz(name: &str, rec: &ImpactRecord, hertz: &HertzImpact) {
     );
     // The peak is sampled at the steps: an offset of up to dt/2 from the true peak lowers a
     // quadratic maximum by ≤ (π dt/t_c)²/8 ≈ 1.2e-6 relative; Verlet's O(dt²) error is of the
-    // same size. 1e-5 is ~8× those and 500× tighter than issue 3's 0.5 %.
+    // same size. 1e-5 is ~8× those and 500× tighter than the specification's 0.5 %.
     assert!(
         (rec.max_overlap / hertz.max_overlap - 1.0).abs() < 1e-5,
         "{name} δ_max"
@@ -147,7 +147,7 @@ fn test3_restitution_al_oxide_and_cast_iron() {
                 err_c.abs() < 1e-4 * e || (err_c / err_f - 2.0).abs() < 0.2,
                 "{name} e {e}: not first order ({err_c:e}, {err_f:e})"
             );
-            // The extrapolated e: issue 3 asks 1 %; the O(dt²) remainder is ~1e-4 of e (the
+            // The extrapolated e: the specification asks 1 %; the O(dt²) remainder is ~1e-4 of e (the
             // e = 0.01 series above); 1e-3 is 10× that.
             assert!(
                 (extrapolated / e - 1.0).abs() < 1e-3,

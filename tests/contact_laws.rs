@@ -431,7 +431,7 @@ fn materials_deserialise_from_toml_with_validation() {
 
 #[test]
 fn rayleigh_step_for_the_papers_particles() {
-    // T_R = πR√(ρ/G)/(0.1631ν + 0.8766), Table 9 soil. The issue's ≈1.7 µs at 10 % is the
+    // T_R = πR√(ρ/G)/(0.1631ν + 0.8766), Table 9 soil. The specification's ≈1.7 µs at 10 % is the
     // smallest particle (1 mm diameter, R = 0.5 mm): 17.09 µs; the calibrated "radius 1 mm"
     // gives 34.18 µs (docs/time-step.md). Tolerance: a few ulps.
     assert!(

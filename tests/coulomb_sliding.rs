@@ -1,5 +1,5 @@
 //! Coulomb friction of the Mindlin spring against rigid-body mechanics, in the real World
-//! (issue 3, analytic verification item 4; derivations in docs/verification.md §Coulomb).
+//! (analytic verification item 4 of the specification; derivations in docs/verification.md §Coulomb).
 //!
 //! 1. A sphere launched sliding without spin on a horizontal plane slips while friction μN
 //!    slows the centre and spins the sphere up, until the contact point stops slipping at

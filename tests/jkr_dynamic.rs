@@ -1,4 +1,4 @@
-//! JKR cohesion in the World, dynamically (issue 3, analytic verification item 3, dynamic parts;
+//! JKR cohesion in the World, dynamically (analytic verification item 3 of the specification, dynamic parts;
 //! the static curve is in tests/analytic_jkr.rs; derivation in docs/jkr.md and
 //! docs/verification.md §JKR).
 //!
@@ -124,14 +124,14 @@ fn edem_jkr_displacement_controlled_separation_reaches_three_pi_gamma_r() {
         world.particle_contact_count()
     );
     // Sampling the minimum with Δδ = 3e-4 δ_u: F(δ) ≈ F_min + ½F''(δ−δ_m)², F'' ~ F_c/δ_u², so
-    // the sampled minimum is within ~1e-8 F_c; the rest is round-off. Issue 3 asks 0.5 %; 1e-6
+    // the sampled minimum is within ~1e-8 F_c; the rest is round-off. The specification asks 0.5 %; 1e-6
     // is what the sampling and the closed-form inversion allow.
     assert!(
         (-min_force / f_c - 1.0).abs() < 1e-6,
         "tension {}",
         -min_force
     );
-    // Beyond δ_c the EDEM law gives no force, and the pair is no longer a contact.
+    // Beyond δ_c the EDEM law gives no force, and the pair stops being a contact.
     assert_eq!(force_beyond, 0.0);
     assert_eq!(world.particle_contact_count(), 0);
 }

@@ -17,7 +17,7 @@ const RESTITUTIONS: [f64; 5] = [0.01, 0.187, 0.355, 0.5, 0.9];
 /// i.e. the model itself reproduces e to ~1e-5 and the rest is the step.
 const DT: f64 = 1e-8;
 
-/// Issue 3 requires 1 %; the measured deviations (above) are at most 0.14 %, so this tolerance
+/// The specification requires 1 %; the measured deviations (above) are at most 0.14 %, so this tolerance
 /// is not what makes the test pass.
 const TOLERANCE: f64 = 0.01;
 

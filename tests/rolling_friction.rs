@@ -1,5 +1,5 @@
 //! EDEM's constant directional torque (CDT) rolling resistance against rigid-body mechanics, in
-//! the real World (issue 3, analytic verification item 5; derivation in docs/verification.md
+//! the real World (analytic verification item 5 of the specification; derivation in docs/verification.md
 //! §Rolling friction).
 //!
 //! A sphere rolling without slip on a plane feels the friction force f at the contact point and

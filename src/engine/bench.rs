@@ -578,7 +578,7 @@ pub fn process_cpu_seconds() -> Option<f64> {
     Some((utime + stime) / 100.0)
 }
 
-/// Issue 3 targets (µs per particle-step): JKR on ≤ 0.35, off ≤ 0.2.
+/// The specification's targets (µs per particle-step): JKR on ≤ 0.35, off ≤ 0.2.
 pub fn target_us(jkr: bool) -> f64 {
     if jkr { 0.35 } else { 0.2 }
 }
