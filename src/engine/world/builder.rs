@@ -12,7 +12,11 @@ use crate::engine::neighbour::{CellGrid, NeighbourList};
 use crate::engine::particles::{ParticleId, Particles, SphereSpec};
 use crate::engine::walls::Wall;
 
-use super::*;
+use super::tables::MaterialTables;
+use super::{
+    DEFAULT_MAX_IMPACT_VELOCITY, DEFAULT_MAX_OVERLAP_FRACTION, DEFAULT_SKIN_FRACTION,
+    NeighbourSettings, Scratch, World,
+};
 
 /// Assembles a [`World`] in code.
 #[derive(Debug, Clone)]

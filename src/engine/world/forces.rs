@@ -10,7 +10,8 @@ use crate::engine::error::{Result, SandfishError};
 use crate::engine::walls::{FeatureKey, SurfaceContact};
 
 use super::interaction::{Bodies, SubModelDefaults, interact};
-use super::*;
+use super::rolling_resistance::RollingCapacity;
+use super::{Scratch, World};
 
 impl World {
     /// Gravity plus all contact forces on particles and walls, then rolling resistance; the

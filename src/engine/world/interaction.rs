@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use crate::engine::contact::{self, ContactGeometry, rolling, twisting};
 use crate::engine::contacts::ActiveContact;
 
-use super::*;
+use super::rolling_resistance::RollingCapacity;
 
 /// The sub-models of contacts whose pair names none of its own.
 #[derive(Debug, Clone, Copy)]

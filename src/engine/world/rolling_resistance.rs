@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 
 use crate::engine::contact::rolling;
 
-use super::*;
+use super::World;
 
 /// Rolling capacity Σ μ_r N R (N·m) of contacts whose form the World applies per particle,
 /// split by that form: `constraint` for [`rolling::RollingResistance::Constraint`], `explicit`

@@ -4,7 +4,7 @@
 use crate::engine::error::{Result, SandfishError};
 use crate::engine::integrator::{self, Integrator};
 
-use super::*;
+use super::World;
 
 impl World {
     /// Advances the world by one time step.
