@@ -13,7 +13,8 @@ use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, JkrFrictionLoad,
     contact_persists, contact_range, evaluate,
 };
-use sandfish::engine::material::{InteractionPair, Material};
+use sandfish::engine::contact::{InteractionPair, PairFields};
+use sandfish::engine::material::Material;
 
 const PI: f64 = std::f64::consts::PI;
 /// Table 9 surface energy (J/m²).
@@ -27,7 +28,15 @@ fn soil() -> Material {
 
 fn params(cohesion: CohesionModel, gamma: f64) -> ContactParams {
     let m = soil().density_kg_m3 * 4.0 / 3.0 * PI * RADIUS.powi(3);
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, gamma, cohesion).expect("valid pair");
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: gamma,
+        cohesion,
+        ..PairFields::default()
+    })
+    .expect("valid pair");
     ContactParams::between_particles(&soil(), &soil(), &pair, RADIUS, m, RADIUS, m)
 }
 
@@ -131,7 +140,7 @@ fn zero_load_radius_and_pulloff() {
 /// The load friction and rolling resistance act with (docs/contact-models.md §Coulomb): under
 /// `Thornton` N = F_JKR + 2F_c with F_c = 3πγR*, under `Net` N = max(F_JKR, 0), and both are the
 /// Hertz force without cohesion. Checked at rest (no damping term) through `sliding_limit` =
-/// μ_s N and `rolling_capacity_i` = μ_r N |branch_i|, at the zero-load radius a₀, in compression
+/// μ_s N and `rolling_capacity_on(branch_i)` = μ_r N |branch_i|, at the zero-load radius a₀, in compression
 /// and in tension.
 #[test]
 fn friction_load_is_thornton_or_the_net_force() {
@@ -149,7 +158,8 @@ fn friction_load_is_thornton_or_the_net_force() {
         // The rolling capacity is μ_r times the same load times the arm.
         let arm = g.branch_i.norm();
         assert!(
-            (f.rolling_capacity_i - mu_r * f.sliding_limit / mu_s * arm).abs() < 1e-15 * f_c * arm
+            (f.rolling_capacity_on(&g.branch_i) - mu_r * f.sliding_limit / mu_s * arm).abs()
+                < 1e-15 * f_c * arm
         );
         (f.normal_force, f.sliding_limit / mu_s)
     };
@@ -379,7 +389,15 @@ fn hysteretic_sticking_boundary_matches_the_loop_energy() {
     };
     // Elastic (e = 1) so the only loss is the JKR loop.
     let m = soil().density_kg_m3 * 4.0 / 3.0 * PI * RADIUS.powi(3);
-    let pair = InteractionPair::new(1.0, 0.0, 0.0, GAMMA, CohesionModel::JkrHysteretic).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 1.0,
+        static_friction: 0.0,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: GAMMA,
+        cohesion: CohesionModel::JkrHysteretic,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, RADIUS, m, RADIUS, m);
     let (d_u, f_u) = units(&p);
     // Loop energy: closed form vs its reduced value 7.1671668 (midpoint quadrature with 1e5

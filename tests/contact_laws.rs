@@ -9,15 +9,15 @@ use sandfish::engine::contact::hertz::{
 };
 use sandfish::engine::contact::mindlin::{mindlin_tangential_update, rotate_onto_tangent_plane};
 use sandfish::engine::contact::rolling::{
-    predicted_spin, rolling_capacity, rolling_resistance_torque,
+    predicted_spin, rolling_capacity, rolling_load, rolling_resistance_torque,
 };
 use sandfish::engine::contact::{
     CohesionModel, ContactGeometry, ContactHistory, ContactParams, contact_persists, contact_range,
     evaluate,
 };
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::material::{
-    InteractionPair, Material, effective_mass, effective_radius, effective_shear_modulus,
-    effective_young_modulus,
+    Material, effective_mass, effective_radius, effective_shear_modulus, effective_young_modulus,
 };
 use sandfish::engine::timestep::{
     check_time_step, hertz_contact_duration, hertz_max_overlap, rayleigh_time_step,
@@ -36,7 +36,15 @@ fn steel() -> Material {
 
 /// Table 9 particle–steel pair without cohesion.
 fn soil_steel_pair() -> InteractionPair {
-    InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).expect("valid pair")
+    InteractionPair::new(PairFields {
+        restitution: 0.355,
+        static_friction: 0.7,
+        rolling_friction: 0.5,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .expect("valid pair")
 }
 
 /// Relative difference, for tolerances stated as round-off multiples.
@@ -240,10 +248,10 @@ fn rolling_constraint_is_cdt_when_rolling_holds_at_rest_and_never_reverses() {
     // the stopping torque per unit spin I/h = 1e-6 N·m·s and the spins that C stops in one
     // horizon are |ω*| ≤ C h / I = 4.62 rad/s.
     let (mu_r, load, arm, inertia, h) = (0.462, 0.01, 1e-3, 1e-12, 1e-6);
-    let capacity = rolling_capacity(mu_r, load, arm);
+    let capacity = rolling_capacity(rolling_load(mu_r, load), arm);
     assert!(rel(capacity, 4.62e-6) < 1e-15);
     // A tensile load (JKR never gives one, but the clamp is the contract) has no capacity.
-    assert_eq!(rolling_capacity(mu_r, -1.0, arm), 0.0);
+    assert_eq!(rolling_capacity(rolling_load(mu_r, -1.0), arm), 0.0);
     let after = |omega: Vector3<f64>, other: Vector3<f64>| {
         let spin = predicted_spin(omega, other, 1.0 / inertia, h);
         let tau = rolling_resistance_torque(capacity, spin, inertia, h);
@@ -302,11 +310,24 @@ fn evaluate_reports_rolling_capacity_not_torque() {
     assert_eq!(f.torque_on_i, geom.branch_i.cross(&f.force_on_i));
     assert_eq!(f.torque_on_j, Vector3::zeros());
     // Capacity μ_r N |b_i| (lever r − δ in `wall_geometry`); round-off of three products.
-    assert!(rel(f.rolling_capacity_i, 0.5 * load(&p) * (r - overlap)) < 1e-14);
-    assert_eq!(f.rolling_capacity_j, 0.0);
+    assert!(
+        rel(
+            f.rolling_capacity_on(&geom.branch_i),
+            0.5 * load(&p) * (r - overlap)
+        ) < 1e-14
+    );
+    assert_eq!(f.rolling_capacity_on(&geom.branch_j), 0.0);
 
     // Two particles (radii r and 2r): each gets μ_r N times its own centre–contact distance.
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, 2.0 * r, 8.0 * m);
     let n = Vector3::z();
     let geom = ContactGeometry {
@@ -317,10 +338,15 @@ fn evaluate_reports_rolling_capacity_not_torque() {
         branch_j: n * (2.0 * r - overlap / 2.0),
     };
     let f = evaluate(&geom, &p, &mut ContactHistory::default(), 1e-7);
-    assert!(rel(f.rolling_capacity_i, 0.462 * load(&p) * (r - overlap / 2.0)) < 1e-14);
     assert!(
         rel(
-            f.rolling_capacity_j,
+            f.rolling_capacity_on(&geom.branch_i),
+            0.462 * load(&p) * (r - overlap / 2.0)
+        ) < 1e-14
+    );
+    assert!(
+        rel(
+            f.rolling_capacity_on(&geom.branch_j),
             0.462 * load(&p) * (2.0 * r - overlap / 2.0)
         ) < 1e-14
     );
@@ -352,7 +378,16 @@ fn bad_materials_and_pairs_name_the_field() {
         field_of(Material::new(1e6, 0.3, -2.0).unwrap_err()),
         "density_kg_m3"
     );
-    let pair = |e, mu, mr, g| InteractionPair::new(e, mu, mr, g, CohesionModel::JkrEdem);
+    let pair = |e, mu, mr, g| {
+        InteractionPair::new(PairFields {
+            restitution: e,
+            static_friction: mu,
+            rolling_friction: mr,
+            surface_energy_j_m2: g,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })
+    };
     assert_eq!(
         field_of(pair(0.0, 0.5, 0.1, 1.0).unwrap_err()),
         "restitution"
@@ -396,7 +431,7 @@ fn materials_deserialise_from_toml_with_validation() {
 
 #[test]
 fn rayleigh_step_for_the_papers_particles() {
-    // T_R = πR√(ρ/G)/(0.1631ν + 0.8766), Table 9 soil. The issue's ≈1.7 µs at 10 % is the
+    // T_R = πR√(ρ/G)/(0.1631ν + 0.8766), Table 9 soil. The specification's ≈1.7 µs at 10 % is the
     // smallest particle (1 mm diameter, R = 0.5 mm): 17.09 µs; the calibrated "radius 1 mm"
     // gives 34.18 µs (docs/time-step.md). Tolerance: a few ulps.
     assert!(
@@ -417,7 +452,15 @@ fn rayleigh_step_for_the_papers_particles() {
 fn hertz_time_scales_and_stability_bound() {
     let r = 0.5e-3;
     let m = sphere_mass(&soil(), r);
-    let pair = InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.187,
+        static_friction: 0.54,
+        rolling_friction: 0.462,
+        surface_energy_j_m2: 4.0,
+        cohesion: CohesionModel::JkrEdem,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, r, m);
     let v = 1.0;
     // Energy balance at δ_max: ½ m* v² = 8/15 E* √R* δ_max^{5/2} (round-off of powf: 1e-14).
@@ -456,7 +499,7 @@ proptest! {
         let cohesion = [CohesionModel::None, CohesionModel::JkrEdem, CohesionModel::JkrHysteretic][model];
         let r = 1e-3;
         let m = sphere_mass(&soil(), r);
-        let pair = InteractionPair::new(e, 0.54, 0.462, gamma, cohesion).unwrap();
+        let pair = InteractionPair::new(PairFields { restitution: e, static_friction: 0.54, rolling_friction: 0.462, surface_energy_j_m2: gamma, cohesion, ..PairFields::default() }).unwrap();
         let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, 2.0 * r, 8.0 * m);
         let overlap = overlap_rel * r;
         let n = Vector3::new(0.3, -0.4, 0.866_025_403_784_438_6).normalize();
@@ -471,8 +514,8 @@ proptest! {
         let mut h = ContactHistory { tangential_displacement: xi - n * xi.dot(&n), jkr_bonded: true, ..Default::default() };
         let f = evaluate(&geom, &p, &mut h, 1.7e-6);
         prop_assert!(f.force_on_i.iter().chain(f.torque_on_i.iter()).chain(f.torque_on_j.iter()).all(|c| c.is_finite()));
-        prop_assert!(f.rolling_capacity_i.is_finite() && f.rolling_capacity_i >= 0.0);
-        prop_assert!(f.rolling_capacity_j.is_finite() && f.rolling_capacity_j >= 0.0);
+        prop_assert!(f.rolling_capacity_on(&geom.branch_i).is_finite() && f.rolling_capacity_on(&geom.branch_i) >= 0.0);
+        prop_assert!(f.rolling_capacity_on(&geom.branch_j).is_finite() && f.rolling_capacity_on(&geom.branch_j) >= 0.0);
         let f_t = f.force_on_i - n * f.force_on_i.dot(&n);
         // Normal force reported = normal component of the force (round-off of one dot product).
         prop_assert!((f.force_on_i.dot(&n) - f.normal_force).abs() <= 1e-12 * f.force_on_i.norm().max(1e-300));
@@ -489,7 +532,15 @@ proptest! {
 fn realised_restitution(e: f64) -> f64 {
     let r = 1e-3;
     let m = sphere_mass(&soil(), r);
-    let pair = InteractionPair::new(e, 0.0, 0.0, 0.0, CohesionModel::None).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: e,
+        static_friction: 0.0,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap();
     let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, r, m);
     let v0 = 1.0;
     let dt = hertz_contact_duration(&p, v0) / 1e5;
@@ -557,7 +608,7 @@ proptest! {
         let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
         let r = 1e-3;
         let m = sphere_mass(&soil(), r);
-        let pair = InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem).unwrap();
+        let pair = InteractionPair::new(PairFields { restitution: 0.187, static_friction: 0.54, rolling_friction: 0.462, surface_energy_j_m2: 4.0, cohesion: CohesionModel::JkrEdem, ..PairFields::default() }).unwrap();
         let p = ContactParams::between_particles(&soil(), &soil(), &pair, r, m, r, m);
         let n = Vector3::new(0.2, 0.5, -0.8).normalize();
         let overlap = overlap_rel * r;
@@ -586,8 +637,8 @@ proptest! {
         prop_assert!(close(rot * f1.torque_on_i, f2.torque_on_i));
         prop_assert!(close(rot * f1.torque_on_j, f2.torque_on_j));
         // Capacities are scalars: unchanged by the rotation to the same round-off.
-        prop_assert!((f1.rolling_capacity_i - f2.rolling_capacity_i).abs() <= 1e-12 * f1.rolling_capacity_i);
-        prop_assert!((f1.rolling_capacity_j - f2.rolling_capacity_j).abs() <= 1e-12 * f1.rolling_capacity_j);
+        prop_assert!((f1.rolling_capacity_on(&geom.branch_i) - f2.rolling_capacity_on(&turned.branch_i)).abs() <= 1e-12 * f1.rolling_capacity_on(&geom.branch_i));
+        prop_assert!((f1.rolling_capacity_on(&geom.branch_j) - f2.rolling_capacity_on(&turned.branch_j)).abs() <= 1e-12 * f1.rolling_capacity_on(&geom.branch_j));
         prop_assert!(close(rot * h1.tangential_displacement, h2.tangential_displacement));
     }
 }

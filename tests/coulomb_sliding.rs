@@ -1,5 +1,5 @@
 //! Coulomb friction of the Mindlin spring against rigid-body mechanics, in the real World
-//! (issue 3, analytic verification item 4; derivations in docs/verification.md §Coulomb).
+//! (analytic verification item 4 of the specification; derivations in docs/verification.md §Coulomb).
 //!
 //! 1. A sphere launched sliding without spin on a horizontal plane slips while friction μN
 //!    slows the centre and spins the sphere up, until the contact point stops slipping at
@@ -16,7 +16,8 @@ use nalgebra::Vector3;
 use plane::{G, glass, sphere_on_plane, state, static_overlap, tilt};
 use sandfish::engine::contact::CohesionModel;
 use sandfish::engine::contact::mindlin::mindlin_tangential_stiffness;
-use sandfish::engine::material::{InteractionPair, effective_shear_modulus};
+use sandfish::engine::contact::{InteractionPair, PairFields};
+use sandfish::engine::material::effective_shear_modulus;
 use sandfish::engine::timestep::rayleigh_time_step;
 
 const R: f64 = 0.005;
@@ -25,7 +26,15 @@ const MU: f64 = 0.3;
 const E: f64 = 0.5;
 
 fn friction_pair() -> InteractionPair {
-    InteractionPair::new(E, MU, 0.0, 0.0, CohesionModel::None).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: E,
+        static_friction: MU,
+        rolling_friction: 0.0,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 /// Mass, static overlap, lever arm ℓ = R − δ/2 and Mindlin stiffness S_t = 8G*√(Rδ) at rest.

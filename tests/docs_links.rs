@@ -69,7 +69,11 @@ fn every_relative_link_and_named_path_exists() {
     for file in &files {
         let text = std::fs::read_to_string(file).expect("read markdown");
         let dir = file.parent().expect("folder");
-        let shown = file.strip_prefix(root()).unwrap_or(file).display().to_string();
+        let shown = file
+            .strip_prefix(root())
+            .unwrap_or(file)
+            .display()
+            .to_string();
         for link in relative_links(&text) {
             if !exists_from(dir, &link) {
                 broken.push(format!("{shown}: link ({link})"));

@@ -1,4 +1,4 @@
-//! JKR cohesion in the World, dynamically (issue 3, analytic verification item 3, dynamic parts;
+//! JKR cohesion in the World, dynamically (analytic verification item 3 of the specification, dynamic parts;
 //! the static curve is in tests/analytic_jkr.rs; derivation in docs/jkr.md and
 //! docs/verification.md §JKR).
 //!
@@ -16,7 +16,8 @@ use sandfish::engine::contact::jkr::{
     jkr_critical_sticking_velocity, jkr_edem_critical_overlap, jkr_force,
     jkr_hysteretic_loop_energy, jkr_overlap, jkr_pulloff_force, jkr_separation_overlap,
 };
-use sandfish::engine::material::{InteractionPair, Material, effective_young_modulus};
+use sandfish::engine::contact::{InteractionPair, PairFields};
+use sandfish::engine::material::{Material, effective_young_modulus};
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::world::{World, WorldBuilder};
 
@@ -40,7 +41,15 @@ fn pair_world(cohesion: CohesionModel, overlap: f64, v: f64, prescribed: bool, d
     b.set_interaction(
         m,
         m,
-        InteractionPair::new(1.0, 0.0, 0.0, GAMMA, cohesion).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 1.0,
+            static_friction: 0.0,
+            rolling_friction: 0.0,
+            surface_energy_j_m2: GAMMA,
+            cohesion,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     let half = R - 0.5 * overlap;
     let (s0, s1) =
@@ -115,14 +124,14 @@ fn edem_jkr_displacement_controlled_separation_reaches_three_pi_gamma_r() {
         world.particle_contact_count()
     );
     // Sampling the minimum with Δδ = 3e-4 δ_u: F(δ) ≈ F_min + ½F''(δ−δ_m)², F'' ~ F_c/δ_u², so
-    // the sampled minimum is within ~1e-8 F_c; the rest is round-off. Issue 3 asks 0.5 %; 1e-6
+    // the sampled minimum is within ~1e-8 F_c; the rest is round-off. The specification asks 0.5 %; 1e-6
     // is what the sampling and the closed-form inversion allow.
     assert!(
         (-min_force / f_c - 1.0).abs() < 1e-6,
         "tension {}",
         -min_force
     );
-    // Beyond δ_c the EDEM law gives no force, and the pair is no longer a contact.
+    // Beyond δ_c the EDEM law gives no force, and the pair stops being a contact.
     assert_eq!(force_beyond, 0.0);
     assert_eq!(world.particle_contact_count(), 0);
 }

@@ -10,13 +10,14 @@ mod setup;
 
 use nalgebra::{Unit, Vector3};
 use sandfish::engine::contact::{self, CohesionModel, ContactForce, ContactHistory, ContactParams};
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::geometry::motion::{Motion, MovingMesh};
 use sandfish::engine::geometry::shapes::bin::{BinParams, bin};
 use sandfish::engine::geometry::sphere_triangle::sphere_wall_geometry;
 use sandfish::engine::geometry::{
     MeshContact, MeshContactScratch, MeshHistory, SphereState, TriangleMesh, sphere_mesh_contacts,
 };
-use sandfish::engine::material::{InteractionPair, effective_young_modulus};
+use sandfish::engine::material::effective_young_modulus;
 use sandfish::engine::walls::{WallMotion, WallShape};
 use setup::{DT, RADIUS, flat_grid, mass, soil, steel};
 
@@ -26,7 +27,15 @@ fn params(surface_energy: f64) -> ContactParams {
     } else {
         CohesionModel::None
     };
-    let pair = InteractionPair::new(0.355, 0.7, 0.5, surface_energy, cohesion).unwrap();
+    let pair = InteractionPair::new(PairFields {
+        restitution: 0.355,
+        static_friction: 0.7,
+        rolling_friction: 0.5,
+        surface_energy_j_m2: surface_energy,
+        cohesion: cohesion,
+        ..PairFields::default()
+    })
+    .unwrap();
     ContactParams::particle_wall(&soil(), &steel(), &pair, RADIUS, mass())
 }
 

@@ -7,11 +7,11 @@ mod setup;
 
 use nalgebra::Vector3;
 use sandfish::engine::contact::CohesionModel;
+use sandfish::engine::contact::{InteractionPair, PairFields};
 use sandfish::engine::geometry::motion::Motion;
 use sandfish::engine::geometry::recording::{
     CsvStream, TRIANGLE_STRESS_HEADER, TriangleStress, WallLoad, WallLoadSeries, WallRecorder,
 };
-use sandfish::engine::material::InteractionPair;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::walls::{Wall, WallMotion, WallShape};
 use sandfish::engine::world::{World, WorldBuilder};
@@ -26,12 +26,28 @@ fn heap_world(floor: WallShape, floor_motion: WallMotion) -> World {
     b.set_interaction(
         s,
         s,
-        InteractionPair::new(0.187, 0.54, 0.462, 4.0, CohesionModel::JkrEdem).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 4.0,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.set_interaction(
         s,
         w,
-        InteractionPair::new(0.355, 0.7, 0.5, 4.0, CohesionModel::JkrEdem).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: 4.0,
+            cohesion: CohesionModel::JkrEdem,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     for k in 0..12 {
         let r = [0.5e-3, 1.0e-3, 1.5e-3][k % 3];
@@ -123,12 +139,28 @@ fn galilean_pair_from_gap(gap: f64, steps: usize) {
         b.set_interaction(
             s,
             s,
-            InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.187,
+                static_friction: 0.54,
+                rolling_friction: 0.462,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.set_interaction(
             s,
             w,
-            InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.355,
+                static_friction: 0.7,
+                rolling_friction: 0.5,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.add_sphere(
             SphereSpec::at_rest(Vector3::new(0.0, 0.0, RADIUS + gap), RADIUS, s)
@@ -188,12 +220,28 @@ fn sphere_settled_on_meshed_floor() -> World {
     b.set_interaction(
         s,
         s,
-        InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.set_interaction(
         s,
         w,
-        InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.add_sphere(SphereSpec::at_rest(
         Vector3::new(1.3e-3, 0.7e-3, RADIUS),
@@ -313,12 +361,28 @@ fn world_deformation_velocity_enters_the_contact() {
         b.set_interaction(
             s,
             s,
-            InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.187,
+                static_friction: 0.54,
+                rolling_friction: 0.462,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.set_interaction(
             s,
             w,
-            InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+            InteractionPair::new(PairFields {
+                restitution: 0.355,
+                static_friction: 0.7,
+                rolling_friction: 0.5,
+                surface_energy_j_m2: 0.0,
+                cohesion: CohesionModel::None,
+                ..PairFields::default()
+            })
+            .unwrap(),
         );
         b.add_sphere(SphereSpec::at_rest(
             Vector3::new(0.0, 0.0, RADIUS + 1.0337e-4),
@@ -390,12 +454,28 @@ fn world_swinging_sandfish_cheek_kicks_a_grain() {
     b.set_interaction(
         s,
         s,
-        InteractionPair::new(0.187, 0.54, 0.462, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.187,
+            static_friction: 0.54,
+            rolling_friction: 0.462,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     b.set_interaction(
         s,
         w,
-        InteractionPair::new(0.355, 0.7, 0.5, 0.0, CohesionModel::None).unwrap(),
+        InteractionPair::new(PairFields {
+            restitution: 0.355,
+            static_friction: 0.7,
+            rolling_friction: 0.5,
+            surface_energy_j_m2: 0.0,
+            cohesion: CohesionModel::None,
+            ..PairFields::default()
+        })
+        .unwrap(),
     );
     let x0 = -p.wavelength_m;
     let cheek_y = p.centreline_y(x0) + 0.5 * p.width_m;

@@ -1,5 +1,5 @@
 //! EDEM's constant directional torque (CDT) rolling resistance against rigid-body mechanics, in
-//! the real World (issue 3, analytic verification item 5; derivation in docs/verification.md
+//! the real World (analytic verification item 5 of the specification; derivation in docs/verification.md
 //! §Rolling friction).
 //!
 //! A sphere rolling without slip on a plane feels the friction force f at the contact point and
@@ -28,7 +28,8 @@ use sandfish::engine::contact::rolling::{
     liggghts_epsd2_rolling_torque, relative_spin_rolling_torque, rvd_rolling_torque,
 };
 use sandfish::engine::contact::{CohesionModel, ContactParams};
-use sandfish::engine::material::{InteractionPair, effective_shear_modulus};
+use sandfish::engine::contact::{InteractionPair, PairFields};
+use sandfish::engine::material::effective_shear_modulus;
 use sandfish::engine::particles::SphereSpec;
 use sandfish::engine::timestep::{
     rayleigh_time_step, rolling_spring_frequency_factor, stable_time_step, stable_time_step_for,
@@ -43,7 +44,15 @@ const MU_R: f64 = 0.1;
 const E: f64 = 0.5;
 
 fn rolling_pair() -> InteractionPair {
-    InteractionPair::new(E, MU_S, MU_R, 0.0, CohesionModel::None).unwrap()
+    InteractionPair::new(PairFields {
+        restitution: E,
+        static_friction: MU_S,
+        rolling_friction: MU_R,
+        surface_energy_j_m2: 0.0,
+        cohesion: CohesionModel::None,
+        ..PairFields::default()
+    })
+    .unwrap()
 }
 
 fn resting() -> RestingSphere {

@@ -4,7 +4,8 @@
 use super::fields::at;
 use super::schema::{CohesionName, InteractionEntry, MaterialEntry};
 use crate::engine::contact::CohesionModel;
-use crate::engine::material::{InteractionPair, Material};
+use crate::engine::contact::{InteractionPair, PairFields};
+use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
 use crate::engine::walls::Wall;
 use crate::{Result, SandfishError};
@@ -126,11 +127,14 @@ fn interaction_pair(e: &InteractionEntry) -> Result<InteractionPair> {
         CohesionName::JkrEdem => CohesionModel::JkrEdem,
         CohesionName::JkrHysteretic => CohesionModel::JkrHysteretic,
     };
-    InteractionPair::new(
-        e.restitution,
-        e.static_friction,
-        e.rolling_friction,
-        e.surface_energy_j_m2,
+    InteractionPair::new(PairFields {
+        restitution: e.restitution,
+        static_friction: e.static_friction,
+        rolling_friction: e.rolling_friction,
+        surface_energy_j_m2: e.surface_energy_j_m2,
         cohesion,
-    )
+        rolling_resistance: e.rolling_resistance,
+        twisting_resistance: e.twisting_resistance,
+        jkr_friction_load: e.jkr_friction_load,
+    })
 }

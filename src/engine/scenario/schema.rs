@@ -4,6 +4,7 @@
 //! [`super::Scenario::new`]; every key, its unit and its allowed range are listed in
 //! `docs/scenario-format.md`.
 
+use crate::engine::contact::JkrFrictionLoad;
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
 use crate::{Result, SandfishError};
@@ -172,6 +173,16 @@ pub struct InteractionEntry {
     /// Cohesion law, default `none`.
     #[serde(default)]
     pub cohesion: CohesionName,
+    /// This pair's rolling-resistance form; absent: `[world] rolling_resistance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolling_resistance: Option<RollingResistance>,
+    /// This pair's twisting law; absent: `[world] twisting_resistance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub twisting_resistance: Option<TwistingResistance>,
+    /// The load this pair's friction and rolling resistance act with under JKR (`thornton` or
+    /// `net`); absent: the world's (`thornton`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jkr_friction_load: Option<JkrFrictionLoad>,
 }
 
 /// `[[particles]]`.
