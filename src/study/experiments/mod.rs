@@ -6,16 +6,22 @@
 //! - [`repose_recalibration`]: the paper's PB / steepest-ascent / BBD / inverse chain on those angles.
 //! - [`soil_bin`], [`tool_run`], [`wedge`], [`swing`], [`study`], [`presets`]: a settled soil bin,
 //!   a tool or body moving through it (Figures 8, 10, Table 11), and the analysis of what it felt.
-//! - [`experiment_files`]: the TOML files of the repose and tools presets (the built-in scales).
+//! - [`experiment_files`]: the experiment files (TOML) of the repose and tools experiments:
+//!   [`file_checks`], [`repose_file`], [`tools_file`]; the built-in scales in [`presets`],
+//!   the tool scale's type in [`tool_preset`].
 
 pub mod experiment_files;
+pub mod file_checks;
 pub mod presets;
 pub mod repose;
 pub mod repose_design;
+pub mod repose_file;
 pub mod repose_recalibration;
 pub mod repose_rest;
 pub mod soil_bin;
 pub mod study;
 pub mod swing;
+pub mod tool_preset;
 pub mod tool_run;
+pub mod tools_file;
 pub mod wedge;

@@ -1,60 +1,92 @@
-//! The three scales of the tool experiments (`docs/tools-in-soil.md` §3): `quick` (the report's
-//! default, minutes on two cores), `reference` and `paper`. Their numbers live in
-//! `src/study/presets/tools_*.toml` (embedded; parsed by
-//! [`ToolPreset::from_toml_str`] in [`super::experiment_files`]). Every number is a choice the
-//! paper does not fix; the doc gives the reasons and the measured cost.
+//! The built-in scales of the repose and tools experiments: the files `src/study/presets/*.toml`,
+//! embedded with `include_str!`, so the file a user copies and edits is the same text the report
+//! runs ([`ReposePreset::quick`] is the parse of `repose_quick.toml`, and so on). The tool scales
+//! are described in `docs/tools-in-soil.md` §3, the repose scales in `docs/repose.md`, "Scales";
+//! every number is a choice the paper does not fix.
 
-use super::experiment_files::{
-    TOOLS_PAPER_TOML, TOOLS_QUICK_TOML, TOOLS_REFERENCE_TOML, embedded_tools,
-};
-use super::soil_bin::SoilBinSpec;
+use super::repose::ReposePreset;
+use super::repose_file::ReposeExperiment;
+pub use super::tool_preset::ToolPreset;
 use crate::{Result, SandfishError};
 
-/// A scale of the wedge and swing experiments.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ToolPreset {
-    /// `quick`, `reference`, `paper` or a user file's `name`.
-    pub name: String,
-    /// Tool lengths × this (1 = the generated paper-size tools: 96 mm × 100 mm wedge faces).
-    pub tool_scale: f64,
-    /// Bin and soil (seed overwritten per packing seed).
-    pub bin: SoilBinSpec,
-    /// Depth of the wedge tip edge below the bed surface (m).
-    pub tool_depth_m: f64,
-    /// Distance from the bin's front wall to the wedge's back face at the start (m).
-    pub start_clearance_m: f64,
-    /// Largest overlap (fraction of the smaller radius) a tool run tolerates before it stops:
-    /// 0.2 (the world's default) at Table 9 stiffness; 0.3 for the softened quick soil, where
-    /// grains pinched between the tool and force chains reach 20 % (docs/tools-in-soil.md §3).
-    pub max_overlap_fraction: f64,
-    /// Tool speed along +x (m/s).
-    pub speed_m_s: f64,
-    /// Run length (s) and stable window (s).
-    pub duration_s: f64,
-    pub window_s: (f64, f64),
-    /// Blocks for the block-averaged standard error.
-    pub blocks: usize,
-    /// Packing seeds (≥ 3).
-    pub seeds: Vec<u64>,
-    /// Wedge angles of the Figure 10 sweep (degrees).
-    pub sweep_angles_deg: Vec<f64>,
-    /// Bin length and width × this for the one larger-bin run (40°, first seed).
-    pub larger_bin_factor: f64,
-    /// Swinging body: body scale, bin, wave speed (m/s), duration (s), analysis start (s).
-    pub body_scale: f64,
-    pub swing_bin: SoilBinSpec,
-    pub body_depth_m: f64,
-    pub wave_speed_m_s: f64,
-    pub swing_duration_s: f64,
-    pub swing_analysis_start_s: f64,
-    /// Lateral slip s of the swimming body: it advances at u = (1 − s) v (0: along its own
-    /// track, 1: swinging in place).
-    pub swing_slip: f64,
-    /// Ramp-in time of the wave amplitude (s): smooth start from rest (0: impulsive).
-    pub swing_ramp_s: f64,
-    /// Wave amplitude over wavelength A/λ of the body (eq. (2): 30/120 = 0.25; the paper's
-    /// range 0.25 ± 0.07).
-    pub swing_amplitude_wavelength_ratio: f64,
+/// `src/study/presets/repose_quick.toml`, the text of [`ReposePreset::quick`].
+pub const REPOSE_QUICK_TOML: &str = include_str!("../presets/repose_quick.toml");
+/// `src/study/presets/repose_reference.toml`.
+pub const REPOSE_REFERENCE_TOML: &str = include_str!("../presets/repose_reference.toml");
+/// `src/study/presets/repose_paper.toml`.
+pub const REPOSE_PAPER_TOML: &str = include_str!("../presets/repose_paper.toml");
+/// `src/study/presets/tools_quick.toml`, the text of [`ToolPreset::quick`].
+pub const TOOLS_QUICK_TOML: &str = include_str!("../presets/tools_quick.toml");
+/// `src/study/presets/tools_reference.toml`.
+pub const TOOLS_REFERENCE_TOML: &str = include_str!("../presets/tools_reference.toml");
+/// `src/study/presets/tools_paper.toml`.
+pub const TOOLS_PAPER_TOML: &str = include_str!("../presets/tools_paper.toml");
+
+/// Every embedded experiment file: (path relative to the crate root, text).
+pub const EMBEDDED_EXPERIMENT_FILES: [(&str, &str); 6] = [
+    ("src/study/presets/repose_quick.toml", REPOSE_QUICK_TOML),
+    (
+        "src/study/presets/repose_reference.toml",
+        REPOSE_REFERENCE_TOML,
+    ),
+    ("src/study/presets/repose_paper.toml", REPOSE_PAPER_TOML),
+    ("src/study/presets/tools_quick.toml", TOOLS_QUICK_TOML),
+    (
+        "src/study/presets/tools_reference.toml",
+        TOOLS_REFERENCE_TOML,
+    ),
+    ("src/study/presets/tools_paper.toml", TOOLS_PAPER_TOML),
+];
+
+/// The embedded repose file of a built-in scale. Each embedded file is parsed by
+/// `tests/experiment_scenarios.rs`, so a failure here is a broken build, not bad user input.
+fn embedded_repose(text: &str) -> ReposeExperiment {
+    ReposeExperiment::from_toml_str(text, "embedded repose experiment file")
+        .expect("embedded repose files parse (tests/experiment_scenarios.rs)")
+}
+
+/// The embedded tools file of a built-in scale (parsed by `tests/experiment_scenarios.rs`).
+fn embedded_tools(text: &str) -> ToolPreset {
+    ToolPreset::from_toml_str(text, "embedded tools experiment file")
+        .expect("embedded tools files parse (tests/experiment_scenarios.rs)")
+}
+
+impl ReposePreset {
+    /// Looks a preset up by name.
+    pub fn by_name(name: &str) -> Result<Self> {
+        match name {
+            "quick" => Ok(Self::quick()),
+            "reference" => Ok(Self::reference()),
+            "paper" => Ok(Self::paper()),
+            _ => Err(SandfishError::invalid(
+                "repose.scale",
+                name,
+                "quick, reference or paper",
+            )),
+        }
+    }
+
+    /// `quick`: k = 2.5 (2.5/5/7.5 mm spheres, ≈ 680 of them), step at 0.4 of the stability
+    /// bound (at 0.8 small caged spheres spin up; docs/repose.md), 4 measurement sectors. k = 3
+    /// (≈ 390 spheres, 5 grains across the tube) was too coarse: without cohesion the Table 9
+    /// column stood and PB run 8 spread to a 2-grain layer (docs/repose.md, "Scales"). The parse of
+    /// `src/study/presets/repose_quick.toml`.
+    pub fn quick() -> Self {
+        embedded_repose(REPOSE_QUICK_TOML).preset
+    }
+
+    /// `reference`: k = 1.1 (1.1/2.2/3.3 mm), step at 0.5 of the stability bound (the k = 1.15
+    /// variant: validation/repose_reference/scenario.toml).
+    /// The parse of `src/study/presets/repose_reference.toml`.
+    pub fn reference() -> Self {
+        embedded_repose(REPOSE_REFERENCE_TOML).preset
+    }
+
+    /// `paper`: the paper's 1/2/3 mm spheres (10 625) and its step, 10 % of Rayleigh. The
+    /// parse of `src/study/presets/repose_paper.toml`.
+    pub fn paper() -> Self {
+        embedded_repose(REPOSE_PAPER_TOML).preset
+    }
 }
 
 impl ToolPreset {
@@ -94,14 +126,6 @@ impl ToolPreset {
                 other,
                 "quick, reference or paper",
             )),
-        }
-    }
-
-    /// The bin spec for packing seed `seed`.
-    pub fn bin_for_seed(&self, seed: u64) -> SoilBinSpec {
-        SoilBinSpec {
-            seed,
-            ..self.bin.clone()
         }
     }
 }

@@ -30,9 +30,6 @@ use crate::study::analysis::repose_angle::{
 };
 use crate::{Result, SandfishError};
 
-use super::experiment_files::{
-    REPOSE_PAPER_TOML, REPOSE_QUICK_TOML, REPOSE_REFERENCE_TOML, embedded_repose,
-};
 use super::repose_rest::{PileShape, SteadyShape, steady_window_checks};
 pub use super::repose_rest::{
     RestMeasure, fastest_grain_speed, rms_speed, rms_translational_speed,
@@ -252,7 +249,7 @@ pub enum TimeStepRule {
 
 /// A named scale of the repose test: particle size, apparatus, time step and criteria. The
 /// built-in scales are the files `src/study/presets/repose_*.toml`; a user's file
-/// is read by [`super::experiment_files::ReposeExperiment::from_file`].
+/// is read by [`super::repose_file::ReposeExperiment::from_file`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReposePreset {
     /// Name (`quick`, `reference`, `paper`, or a user file's `name`).
@@ -306,44 +303,6 @@ pub struct ReposePreset {
     pub jkr_model: ReposeJkr,
     /// The load friction and rolling resistance act with under JKR (F_JKR + 2F_c by default).
     pub jkr_friction_load: JkrFrictionLoad,
-}
-
-impl ReposePreset {
-    /// Looks a preset up by name.
-    pub fn by_name(name: &str) -> Result<Self> {
-        match name {
-            "quick" => Ok(Self::quick()),
-            "reference" => Ok(Self::reference()),
-            "paper" => Ok(Self::paper()),
-            _ => Err(SandfishError::invalid(
-                "repose.scale",
-                name,
-                "quick, reference or paper",
-            )),
-        }
-    }
-
-    /// `quick`: k = 2.5 (2.5/5/7.5 mm spheres, ≈ 680 of them), step at 0.4 of the stability
-    /// bound (at 0.8 small caged spheres spin up; docs/repose.md), 4 measurement sectors. k = 3
-    /// (≈ 390 spheres, 5 grains across the tube) was too coarse: without cohesion the Table 9
-    /// column stood and PB run 8 spread to a 2-grain layer (docs/repose.md, "Scales"). The parse of
-    /// `src/study/presets/repose_quick.toml`.
-    pub fn quick() -> Self {
-        embedded_repose(REPOSE_QUICK_TOML).preset
-    }
-
-    /// `reference`: k = 1.1 (1.1/2.2/3.3 mm), step at 0.5 of the stability bound (k = 1.15
-    /// before session 6: validation/repose_reference/scenario.toml).
-    /// The parse of `src/study/presets/repose_reference.toml`.
-    pub fn reference() -> Self {
-        embedded_repose(REPOSE_REFERENCE_TOML).preset
-    }
-
-    /// `paper`: the paper's 1/2/3 mm spheres (10 625) and its step, 10 % of Rayleigh. The
-    /// parse of `src/study/presets/repose_paper.toml`.
-    pub fn paper() -> Self {
-        embedded_repose(REPOSE_PAPER_TOML).preset
-    }
 }
 
 /// One repose simulation: factors, scale and packing seed.
