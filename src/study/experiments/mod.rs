@@ -13,11 +13,15 @@
 pub mod experiment_files;
 pub mod file_checks;
 pub mod presets;
+pub mod protocol;
 pub mod repose;
 pub mod repose_design;
 pub mod repose_file;
+pub mod repose_params;
+pub mod repose_phases;
 pub mod repose_recalibration;
 pub mod repose_rest;
+pub mod repose_scenario;
 pub mod soil_bin;
 pub mod study;
 pub mod swing;

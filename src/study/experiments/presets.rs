@@ -4,8 +4,8 @@
 //! are described in `docs/tools-in-soil.md` §3, the repose scales in `docs/repose.md`, "Scales";
 //! every number is a choice the paper does not fix.
 
-use super::repose::ReposePreset;
 use super::repose_file::ReposeExperiment;
+use super::repose_params::ReposePreset;
 pub use super::tool_preset::ToolPreset;
 use crate::{Result, SandfishError};
 

@@ -12,10 +12,11 @@ use super::file_checks::{
     ExperimentKind, check_experiment_key, check_name, finite_non_negative, finite_positive,
     format_error, in_range, read,
 };
-use super::repose::{
-    MIN_SETTLE_S, ReposeFactors, ReposeJkr, ReposePreset, ReposeRun, RestMeasure,
-    STEADY_TOP_TOLERANCE_RADII, TimeStepRule,
+use super::repose_params::{
+    MIN_SETTLE_S, ReposeFactors, ReposeJkr, ReposePreset, ReposeRun, STEADY_TOP_TOLERANCE_RADII,
+    TimeStepRule,
 };
+use super::repose_rest::RestMeasure;
 use crate::{Result, SandfishError};
 
 /// A repose experiment file as written.
