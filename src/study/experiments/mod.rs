@@ -23,6 +23,7 @@ pub mod repose_recalibration;
 pub mod repose_rest;
 pub mod repose_scenario;
 pub mod soil_bin;
+pub mod soil_bin_pour;
 pub mod study;
 pub mod swing;
 pub mod tool_preset;

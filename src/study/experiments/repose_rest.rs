@@ -15,7 +15,7 @@ use crate::engine::world::World;
 #[serde(rename_all = "snake_case")]
 pub enum RestMeasure {
     /// √(2E_k/M) with translational and rotational energy, [`rms_speed`], below the rest
-    /// threshold (default; every run recorded before session 13).
+    /// threshold (default; the measure of every run recorded without a `rest_measure` key).
     #[default]
     KineticEnergy,
     /// √(Σ m|v|²/M), translation only, [`rms_translational_speed`], below the threshold: the
@@ -177,34 +177,50 @@ impl SteadyShape {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::contact::CohesionModel;
-    use crate::engine::material::{InteractionPair, Material};
-    use crate::engine::particles::SphereSpec;
-    use crate::engine::world::WorldBuilder;
-    use nalgebra::Vector3;
+    use crate::engine::scenario::Scenario;
 
     /// Two free spheres of equal mass m, far apart: one at rest, one moving at v and spinning at
     /// ω about z. √(2E_k/M) = √((m v² + I ω²)/(2m)), √(Σ m|v|²/M) = v/√2 (I = ⅖ m R²) and the
     /// fastest grain moves at v.
     #[test]
     fn the_translational_measure_leaves_out_the_spin() {
-        let (r, v, omega) = (0.001, 0.004, 30.0);
-        let soil = Material::new(20.0e6, 0.4, 2100.0).unwrap();
-        let mut b = WorldBuilder::new();
-        let s = b.add_material(soil);
-        b.set_interaction(
-            s,
-            s,
-            InteractionPair::new(0.5, 0.5, 0.0, 0.0, CohesionModel::None).unwrap(),
-        );
-        b.add_sphere(SphereSpec::at_rest(Vector3::zeros(), r, s));
-        b.add_sphere(
-            SphereSpec::at_rest(Vector3::new(0.01, 0.0, 0.0), r, s)
-                .with_velocity(Vector3::new(v, 0.0, 0.0))
-                .with_angular_velocity(Vector3::new(0.0, 0.0, omega)),
-        );
-        b.time_step(1.0e-6);
-        let world = b.build().unwrap();
+        let (r, v, omega): (f64, f64, f64) = (0.001, 0.004, 30.0);
+        let world = Scenario::from_toml_str(&format!(
+            r#"
+name = "two spheres"
+[world]
+gravity_m_s2 = [0.0, 0.0, 0.0]
+domain_min_m = [-0.01, -0.01, -0.01]
+domain_max_m = [0.02, 0.01, 0.01]
+[time_step]
+seconds = 1.0e-6
+[run]
+steps = 1
+[[materials]]
+name = "soil"
+shear_modulus_pa = 20.0e6
+poisson_ratio = 0.4
+density_kg_m3 = 2100.0
+[[interactions]]
+materials = ["soil", "soil"]
+restitution = 0.5
+static_friction = 0.5
+rolling_friction = 0.0
+[[particles]]
+material = "soil"
+radius_m = {r:?}
+position_m = [0.0, 0.0, 0.0]
+[[particles]]
+material = "soil"
+radius_m = {r:?}
+position_m = [0.01, 0.0, 0.0]
+velocity_m_s = [{v:?}, 0.0, 0.0]
+angular_velocity_rad_s = [0.0, 0.0, {omega:?}]
+"#
+        ))
+        .unwrap()
+        .build_world()
+        .unwrap();
         let spin_speed_sq = 0.4 * r * r * omega * omega;
         let both = ((v * v + spin_speed_sq) / 2.0).sqrt();
         // Sums of four products: a few ulps.

@@ -16,7 +16,7 @@ use crate::engine::coarse_grain::{
     CoarseGrainParams, CoarseGrainRecord, CoarseGrainRule, coarse_grain,
 };
 use crate::engine::contact::CohesionModel;
-use crate::engine::factory::{FillSpec, FillTarget, Region, SizeDistribution, fill_region};
+use crate::engine::factory::SizeDistribution;
 use crate::engine::material::{InteractionPair, Material};
 use crate::engine::particles::SphereSpec;
 use crate::engine::timestep::rayleigh_time_step;
@@ -154,16 +154,20 @@ pub struct SettledBed {
     pub radii_m: Vec<f64>,
 }
 
-/// The five analytic steel planes of an open bin L × W (floor z = 0).
-pub fn bin_walls(length_m: f64, width_m: f64, steel: usize) -> Result<Vec<Wall>> {
-    let planes = [
+/// The five analytic steel planes of an open bin L × W (floor z = 0), normals into the bin.
+pub fn bin_planes(length_m: f64, width_m: f64) -> [(Vector3<f64>, Vector3<f64>); 5] {
+    [
         (Vector3::zeros(), Vector3::z()),
         (Vector3::zeros(), Vector3::x()),
         (Vector3::new(length_m, 0.0, 0.0), -Vector3::x()),
         (Vector3::zeros(), Vector3::y()),
         (Vector3::new(0.0, width_m, 0.0), -Vector3::y()),
-    ];
-    planes
+    ]
+}
+
+/// The five analytic steel planes of an open bin L × W (floor z = 0).
+pub fn bin_walls(length_m: f64, width_m: f64, steel: usize) -> Result<Vec<Wall>> {
+    bin_planes(length_m, width_m)
         .iter()
         .map(|(p, n)| Ok(Wall::new(WallShape::plane(*p, *n)?, steel)))
         .collect()
@@ -194,63 +198,6 @@ pub fn bin_world_builder(
         b.add_wall(w);
     }
     Ok(b)
-}
-
-/// Fill the bin with the factory and settle it under gravity; `progress(t, t_max)` is called
-/// every 0.01 s of simulated time.
-pub fn settle_bed(spec: &SoilBinSpec, progress: &mut dyn FnMut(f64, f64)) -> Result<SettledBed> {
-    let model = spec.soil_model()?;
-    // RSA at φ = 0.38 over 1.5 × the nominal height: a cohesionless bed would settle to
-    // φ ≈ 0.55–0.6, i.e. about that height; the cohesive Table 9 beds stop at φ_bulk ≈ 0.44.
-    let fill_height = spec.bed_height_m * 1.5;
-    let packing = fill_region(&FillSpec {
-        distribution: model.distribution.clone(),
-        region: Region::Box {
-            min_m: Vector3::zeros(),
-            max_m: Vector3::new(spec.length_m, spec.width_m, fill_height),
-        },
-        target: FillTarget::PackingFraction(FILL_PACKING_FRACTION),
-        seed: spec.seed,
-        max_attempts_per_particle: 10_000,
-    })?;
-    let mut b = bin_world_builder(&model, spec.length_m, spec.width_m, fill_height)?;
-    b.max_overlap_fraction(POUR_MAX_OVERLAP_FRACTION);
-    for s in packing.sphere_specs(0) {
-        b.add_sphere(s);
-    }
-    let mut world = b.build()?;
-    let check_steps = (0.01 / model.time_step_s).round().max(1.0) as u64;
-    let mut ke = f64::INFINITY;
-    while world.time() < spec.max_settle_s {
-        world.run(check_steps)?;
-        ke = bulk_ke_per_mass(world.particles());
-        progress(world.time(), spec.max_settle_s);
-        if world.time() >= spec.min_settle_s && ke < spec.settled_ke_per_mass_j_kg {
-            break;
-        }
-    }
-    Ok(bed_from_world(&world, spec.length_m, spec.width_m, ke))
-}
-
-/// Share of the fastest grains left out of the settling criterion (rattlers).
-pub const RATTLER_FRACTION: f64 = 0.02;
-
-/// Kinetic energy (translation + rotation) per unit mass of the slowest 98 % of the grains by
-/// specific kinetic energy (J/kg).
-pub fn bulk_ke_per_mass(p: &crate::engine::particles::Particles) -> f64 {
-    let mut e: Vec<(f64, f64, f64)> = (0..p.len())
-        .map(|s| {
-            let ke = 0.5 * p.mass[s] * p.velocity[s].norm_squared()
-                + 0.5 * p.inertia[s] * p.angular_velocity[s].norm_squared();
-            (ke / p.mass[s], ke, p.mass[s])
-        })
-        .collect();
-    e.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let keep = e.len() - (RATTLER_FRACTION * e.len() as f64).floor() as usize;
-    let (ke, m) = e[..keep]
-        .iter()
-        .fold((0.0, 0.0), |acc, x| (acc.0 + x.1, acc.1 + x.2));
-    if m > 0.0 { ke / m } else { 0.0 }
 }
 
 /// The world's particles in stable-id order, with the measured bed surface.

@@ -3,7 +3,8 @@
 //! swinging body, with the seed statistics (`docs/tools-in-soil.md`).
 
 use super::presets::ToolPreset;
-use super::soil_bin::{SettledBed, SoilModel, settle_bed};
+use super::soil_bin::{SettledBed, SoilModel};
+use super::soil_bin_pour::settle_bed;
 use super::swing::{SwingEnsemble, run_swing, seed_mean};
 use super::tool_run::VtkOutput;
 use super::wedge::{WedgeOutputs, WedgeRun, WedgeTool, run_wedge, serrated_tool, smooth_wedge};

@@ -183,7 +183,7 @@ fn check_wedges(w: &WedgesSection, bed_height_m: f64) -> Result<()> {
     depth_below_surface(
         "wedges.tool_depth_m",
         w.tool_depth_m,
-        "soil_bed_height_m",
+        "soil_bin.bed_height_m",
         bed_height_m,
     )?;
     finite_non_negative("wedges.start_clearance_m", w.start_clearance_m)?;
