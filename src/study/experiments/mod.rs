@@ -26,6 +26,7 @@ pub mod soil_bin;
 pub mod soil_bin_pour;
 pub mod study;
 pub mod swing;
+pub mod swing_study;
 pub mod tool_preset;
 pub mod tool_run;
 pub mod tools_file;

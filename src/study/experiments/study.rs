@@ -3,20 +3,20 @@
 //! swinging body, with the seed statistics (`docs/tools-in-soil.md`).
 
 use super::presets::ToolPreset;
-use super::soil_bin::{SettledBed, SoilModel};
+use super::soil_bin::{SettledBed, SoilBinSpec, SoilModel};
 use super::soil_bin_pour::settle_bed;
-use super::swing::{SwingEnsemble, run_swing, seed_mean};
+use super::swing::SwingEnsemble;
+use super::swing_study::{SwingSeeds, swing_ensemble};
 use super::tool_run::VtkOutput;
 use super::wedge::{WedgeOutputs, WedgeRun, WedgeTool, run_wedge, serrated_tool, smooth_wedge};
 use crate::engine::geometry::shapes::serrated::{
-    Arrangement, Density, TailHeight, figure11_variants,
+    Arrangement, Density, SerrationLevels, TailHeight, figure11_variants,
 };
 use crate::study::analysis::window_stats::{
     FactorialEffect, MeanInterval, blocked_factorial, t_interval,
 };
 use crate::{Result, SandfishError};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -118,22 +118,12 @@ fn interval_over_seeds(values: &[f64]) -> Result<MeanInterval> {
 /// Runs of one tool over the seeds, and the seeds whose run stopped on a simulation error.
 type SeedRuns = (Vec<WedgeRun>, Vec<(u64, String)>);
 
-/// The text of a panic payload (`panic!` with a literal or a formatted message), else a placeholder.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("(no message)")
-}
-
-/// Run the study; `progress(stage, fraction)` reports each run's progress.
-pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Result<ToolStudy> {
-    let preset = &opts.preset;
-    if preset.seeds.len() < 2 {
+/// The study's options asked for what the statistics need: two seeds and the 40° reference.
+fn check_options(opts: &StudyOptions) -> Result<()> {
+    if opts.preset.seeds.len() < 2 {
         return Err(SandfishError::invalid(
             "preset.seeds",
-            preset.seeds.len(),
+            opts.preset.seeds.len(),
             "at least 2 seeds",
         ));
     }
@@ -144,10 +134,25 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
             "a list containing 40 (the normalisation)",
         ));
     }
-    let model = preset.bin.soil_model()?;
-    let mut beds = Vec::new();
-    let mut bed_files = Vec::new();
-    let mut identical = true;
+    Ok(())
+}
+
+/// The settled beds of every preset seed, each saved to text and reloaded.
+struct Beds {
+    /// (seed, reloaded bed), in seed order.
+    beds: Vec<(u64, SettledBed)>,
+    /// Bed files (name, text) as saved.
+    files: Vec<(String, String)>,
+    /// Whether every reloaded bed equalled the saved one bit for bit.
+    reload_identical: bool,
+}
+
+fn settle_beds(preset: &ToolPreset, progress: &mut dyn FnMut(&str, f64)) -> Result<Beds> {
+    let mut out = Beds {
+        beds: Vec::new(),
+        files: Vec::new(),
+        reload_identical: true,
+    };
     for &seed in &preset.seeds {
         let stage = format!("settle bed, seed {seed}");
         let bed = settle_bed(&preset.bin_for_seed(seed), &mut |t, tmax| {
@@ -156,66 +161,68 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
         let text = bed.to_text();
         let name = format!("bed_{}_seed{seed}.txt", preset.name);
         let reloaded = SettledBed::from_text(&name, &text)?;
-        identical &= reloaded == bed;
-        bed_files.push((name, text));
-        beds.push((seed, reloaded));
+        out.reload_identical &= reloaded == bed;
+        out.files.push((name, text));
+        out.beds.push((seed, reloaded));
     }
-    let mut run_tool_all =
-        |tool: &WedgeTool, pressure_first: bool, vtk_first: bool| -> Result<SeedRuns> {
-            let mut runs = Vec::new();
-            let mut failed = Vec::new();
-            for (k, (seed, bed)) in beds.iter().enumerate() {
-                let stage = format!("wedge {}, seed {seed}", tool.label);
-                let vtk = match (&opts.vtk, vtk_first && k == 0) {
-                    (Some((dir, interval)), true) => Some(VtkOutput {
-                        dir: dir.clone(),
-                        prefix: format!("wedge_{}", tool.label.replace('°', "deg")),
-                        interval_s: *interval,
-                    }),
-                    _ => None,
-                };
-                match run_wedge(
-                    preset,
-                    bed,
-                    &model,
-                    tool,
-                    *seed,
-                    WedgeOutputs {
-                        pressure: pressure_first && k == 0,
-                        vtk,
-                    },
-                    &mut |t, tmax| progress(&stage, t / tmax),
-                ) {
-                    Ok(run) => runs.push(run),
-                    // A run stopped by the overlap guard is a result (reported), not the end of
-                    // the study; any other error is.
-                    Err(SandfishError::Simulation { message }) => failed.push((*seed, message)),
-                    Err(e) => return Err(e),
-                }
-            }
-            Ok((runs, failed))
+    Ok(out)
+}
+
+/// What a tool's runs over the seeds record beyond the force: the pressure map and the VTK
+/// snapshots, each of the first seed only.
+#[derive(Debug, Clone, Copy)]
+struct FirstSeedOutputs {
+    pressure: bool,
+    vtk: bool,
+}
+
+/// One tool in every bed. A run stopped by the overlap guard is a result (reported), not the
+/// end of the study; any other error is.
+fn run_tool_over_seeds(
+    opts: &StudyOptions,
+    beds: &[(u64, SettledBed)],
+    model: &SoilModel,
+    tool: &WedgeTool,
+    first: FirstSeedOutputs,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<SeedRuns> {
+    let mut runs = Vec::new();
+    let mut failed = Vec::new();
+    for (k, (seed, bed)) in beds.iter().enumerate() {
+        let stage = format!("wedge {}, seed {seed}", tool.label);
+        let vtk = match (&opts.vtk, first.vtk && k == 0) {
+            (Some((dir, interval)), true) => Some(VtkOutput {
+                dir: dir.clone(),
+                prefix: format!("wedge_{}", tool.label.replace('°', "deg")),
+                interval_s: *interval,
+            }),
+            _ => None,
         };
-    let mut sweep_runs = Vec::new();
-    for &alpha in &opts.angles_deg {
-        let tool = smooth_wedge(alpha, preset.tool_scale)?;
-        sweep_runs.push(run_tool_all(&tool, alpha == 40.0, alpha == 40.0)?);
-    }
-    let reference = sweep_runs[opts.angles_deg.iter().position(|&a| a == 40.0).unwrap_or(0)]
-        .0
-        .clone();
-    let mut serrated_runs = Vec::new();
-    for (letter, levels) in figure11_variants() {
-        if opts.serrated.contains(&letter) {
-            let tool = serrated_tool(letter, levels, preset.tool_scale)?;
-            serrated_runs.push((letter, levels, run_tool_all(&tool, true, false)?));
+        let outputs = WedgeOutputs {
+            pressure: first.pressure && k == 0,
+            vtk,
+        };
+        let mut report = |t: f64, tmax: f64| progress(&stage, t / tmax);
+        match run_wedge(&opts.preset, bed, model, tool, *seed, outputs, &mut report) {
+            Ok(run) => runs.push(run),
+            Err(SandfishError::Simulation { message }) => failed.push((*seed, message)),
+            Err(e) => return Err(e),
         }
     }
-    let sweep = opts
-        .angles_deg
-        .iter()
-        .zip(sweep_runs)
-        .map(|(a, (runs, failed))| summarise(&format!("{a:.0}"), runs, failed, &reference))
-        .collect::<Result<Vec<_>>>()?;
+    Ok((runs, failed))
+}
+
+/// The serrated wedges' runs: (Figure 11 letter, levels, runs over the seeds).
+type SerratedRuns = Vec<(char, SerrationLevels, SeedRuns)>;
+
+/// The 2³ blocked factorial of the eight serrated wedges (`None` unless all eight ran; an error
+/// text if a seed's run is missing).
+fn factorial_effects(
+    serrated_runs: &SerratedRuns,
+) -> Result<Option<std::result::Result<Vec<FactorialEffect>, String>>> {
+    if serrated_runs.len() != 8 {
+        return Ok(None);
+    }
     let incomplete: Vec<String> = serrated_runs
         .iter()
         .flat_map(|(letter, _, (_, failed))| {
@@ -224,193 +231,131 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                 .map(move |(seed, _)| format!("{letter} seed {seed}"))
         })
         .collect();
-    let factorial = if serrated_runs.len() != 8 {
-        None
-    } else if !incomplete.is_empty() {
-        Some(Err(format!(
+    if !incomplete.is_empty() {
+        return Ok(Some(Err(format!(
             "the blocked design needs every wedge at every seed; missing (overlap guard): {}",
             incomplete.join(", ")
-        )))
-    } else {
-        let sign = |b: bool| if b { 1i8 } else { -1 };
-        let levels: Vec<Vec<i8>> = serrated_runs
-            .iter()
-            .map(|(_, l, _)| {
-                vec![
-                    sign(l.arrangement == Arrangement::Staggered),
-                    sign(l.density == Density::Dense),
-                    sign(l.tail == TailHeight::High),
-                ]
-            })
-            .collect();
-        let responses: Vec<Vec<f64>> = serrated_runs
-            .iter()
-            .map(|(_, _, (runs, _))| runs.iter().map(|r| r.resistance.mean).collect())
-            .collect();
-        Some(Ok(blocked_factorial(&levels, &responses)?))
+        ))));
+    }
+    let sign = |b: bool| if b { 1i8 } else { -1 };
+    let levels: Vec<Vec<i8>> = serrated_runs
+        .iter()
+        .map(|(_, l, _)| {
+            vec![
+                sign(l.arrangement == Arrangement::Staggered),
+                sign(l.density == Density::Dense),
+                sign(l.tail == TailHeight::High),
+            ]
+        })
+        .collect();
+    let responses: Vec<Vec<f64>> = serrated_runs
+        .iter()
+        .map(|(_, _, (runs, _))| runs.iter().map(|r| r.resistance.mean).collect())
+        .collect();
+    Ok(Some(Ok(blocked_factorial(&levels, &responses)?)))
+}
+
+/// The 40° wedge at the first seed in the bin × `larger_bin_factor`; a run stopped by the
+/// overlap guard is reported, the wedge results stand.
+fn larger_bin_run(
+    preset: &ToolPreset,
+    model: &SoilModel,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<std::result::Result<(WedgeRun, SettledBed), String>> {
+    let f = preset.larger_bin_factor;
+    let spec = preset.bin_for_seed(preset.seeds[0]);
+    let spec = SoilBinSpec {
+        length_m: spec.length_m * f,
+        width_m: spec.width_m * f,
+        ..spec
     };
+    let bed = settle_bed(&spec, &mut |t, tmax| {
+        progress("settle larger bin", t / tmax)
+    })?;
+    let tool = smooth_wedge(40.0, preset.tool_scale)?;
+    match run_wedge(
+        preset,
+        &bed,
+        model,
+        &tool,
+        preset.seeds[0],
+        WedgeOutputs::default(),
+        &mut |t, tmax| progress("wedge 40° larger bin", t / tmax),
+    ) {
+        Ok(run) => Ok(Ok((run, bed))),
+        Err(SandfishError::Simulation { message }) => Ok(Err(message)),
+        Err(e) => Err(e),
+    }
+}
+
+/// Run the study; `progress(stage, fraction)` reports each run's progress.
+pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Result<ToolStudy> {
+    check_options(opts)?;
+    let preset = &opts.preset;
+    let model = preset.bin.soil_model()?;
+    let beds = settle_beds(preset, progress)?;
+    let mut sweep_runs = Vec::new();
+    for &alpha in &opts.angles_deg {
+        let tool = smooth_wedge(alpha, preset.tool_scale)?;
+        let first = FirstSeedOutputs {
+            pressure: alpha == 40.0,
+            vtk: alpha == 40.0,
+        };
+        sweep_runs.push(run_tool_over_seeds(
+            opts, &beds.beds, &model, &tool, first, progress,
+        )?);
+    }
+    let reference = sweep_runs[opts.angles_deg.iter().position(|&a| a == 40.0).unwrap_or(0)]
+        .0
+        .clone();
+    let mut serrated_runs = Vec::new();
+    for (letter, levels) in figure11_variants() {
+        if opts.serrated.contains(&letter) {
+            let tool = serrated_tool(letter, levels, preset.tool_scale)?;
+            let first = FirstSeedOutputs {
+                pressure: true,
+                vtk: false,
+            };
+            let runs = run_tool_over_seeds(opts, &beds.beds, &model, &tool, first, progress)?;
+            serrated_runs.push((letter, levels, runs));
+        }
+    }
+    let sweep = opts
+        .angles_deg
+        .iter()
+        .zip(sweep_runs)
+        .map(|(a, (runs, failed))| summarise(&format!("{a:.0}"), runs, failed, &reference))
+        .collect::<Result<Vec<_>>>()?;
+    let factorial = factorial_effects(&serrated_runs)?;
     let serrated = serrated_runs
         .into_iter()
         .map(|(letter, _, (runs, failed))| summarise(&letter.to_string(), runs, failed, &reference))
         .collect::<Result<Vec<_>>>()?;
-    let larger_bin = if opts.larger_bin {
-        let f = preset.larger_bin_factor;
-        let spec = preset.bin_for_seed(preset.seeds[0]);
-        let spec = super::soil_bin::SoilBinSpec {
-            length_m: spec.length_m * f,
-            width_m: spec.width_m * f,
-            ..spec
-        };
-        let bed = settle_bed(&spec, &mut |t, tmax| {
-            progress("settle larger bin", t / tmax)
-        })?;
-        let tool = smooth_wedge(40.0, preset.tool_scale)?;
-        match run_wedge(
-            preset,
-            &bed,
-            &model,
-            &tool,
-            preset.seeds[0],
-            WedgeOutputs::default(),
-            &mut |t, tmax| progress("wedge 40° larger bin", t / tmax),
-        ) {
-            Ok(run) => Some(Ok((run, bed))),
-            // Stopped by the overlap guard: reported, the wedge results stand.
-            Err(SandfishError::Simulation { message }) => Some(Err(message)),
-            Err(e) => return Err(e),
-        }
-    } else {
-        None
+    let larger_bin = match opts.larger_bin {
+        true => Some(larger_bin_run(preset, &model, progress)?),
+        false => None,
     };
-    let swing = if opts.swing_seeds.is_empty() {
-        None
-    } else {
-        // Independent simulations, one thread each; every run is serial and deterministic, and
-        // the results are collected in seed order, so the outcome does not depend on the
-        // scheduling. Each thread publishes its progress (fraction of its swing, as f64 bits);
-        // this thread reports their mean until all have finished.
-        let fractions: Vec<AtomicU64> =
-            opts.swing_seeds.iter().map(|_| AtomicU64::new(0)).collect();
-        let outcomes: Vec<Result<(u64, std::result::Result<_, String>)>> =
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = opts
-                    .swing_seeds
-                    .iter()
-                    .zip(&fractions)
-                    .enumerate()
-                    .map(|(i, (&seed, fraction))| {
-                        scope.spawn(move || -> Result<(u64, std::result::Result<_, String>)> {
-                            let spec = super::soil_bin::SoilBinSpec {
-                                seed,
-                                ..preset.swing_bin.clone()
-                            };
-                            let swing_model = spec.soil_model()?;
-                            let bed = settle_bed(&spec, &mut |_, _| {})?;
-                            let vtk =
-                                opts.vtk.as_ref().filter(|_| i == 0).map(|(dir, interval)| {
-                                    VtkOutput {
-                                        dir: dir.clone(),
-                                        prefix: "swing".into(),
-                                        interval_s: *interval,
-                                    }
-                                });
-                            let mut publish = |t: f64, tmax: f64| {
-                                fraction.store((t / tmax).to_bits(), Ordering::Relaxed);
-                            };
-                            let outcome =
-                                match run_swing(preset, &bed, &swing_model, vtk, &mut publish) {
-                                    Ok(run) => Ok((seed, Ok((run, bed)))),
-                                    // Where the body was in this bed: the guard names the
-                                    // pinched pair's centres, this says how deep they are.
-                                    Err(SandfishError::Simulation { message }) => Ok((
-                                        seed,
-                                        Err(format!(
-                                            "bed surface at z = {:.1} mm, body origin at z = \
-                                             {:.1} mm; {message}",
-                                            bed.surface_z_m * 1e3,
-                                            (bed.surface_z_m - preset.body_depth_m) * 1e3
-                                        )),
-                                    )),
-                                    Err(e) => Err(e),
-                                };
-                            fraction.store(1f64.to_bits(), Ordering::Relaxed);
-                            outcome
-                        })
-                    })
-                    .collect();
-                while !handles.iter().all(|h| h.is_finished()) {
-                    let done: f64 = fractions
-                        .iter()
-                        .map(|f| f64::from_bits(f.load(Ordering::Relaxed)))
-                        .sum();
-                    progress(
-                        &format!("swinging body, {} seeds at once", fractions.len()),
-                        done / fractions.len() as f64,
-                    );
-                    std::thread::sleep(std::time::Duration::from_millis(250));
-                }
-                // A panic in a run is a defect of sandfish, not a stop of the simulation: it
-                // becomes an error naming the seed instead of unwinding through this thread.
-                handles
-                    .into_iter()
-                    .zip(&opts.swing_seeds)
-                    .map(|(h, seed)| {
-                        h.join().unwrap_or_else(|payload| {
-                            Err(SandfishError::Numerical {
-                                message: format!(
-                                    "the swing run at seed {seed} panicked: {}",
-                                    panic_message(payload.as_ref())
-                                ),
-                            })
-                        })
-                    })
-                    .collect()
-            });
-        let mut ensemble = SwingEnsemble {
-            runs: Vec::new(),
-            failed: Vec::new(),
-            mean: None,
-        };
-        for outcome in outcomes {
-            match outcome? {
-                (seed, Ok((run, bed))) => ensemble.runs.push((seed, run, bed)),
-                (seed, Err(message)) => ensemble.failed.push((seed, message)),
-            }
-        }
-        let completed: Vec<_> = ensemble.runs.iter().map(|(_, r, _)| r).collect();
-        ensemble.mean = seed_mean(&completed);
-        Some(ensemble)
+    let swing = match opts.swing_seeds.is_empty() {
+        true => None,
+        false => Some(swing_ensemble(
+            SwingSeeds {
+                preset,
+                seeds: &opts.swing_seeds,
+                vtk: opts.vtk.as_ref(),
+            },
+            progress,
+        )?),
     };
     Ok(ToolStudy {
         preset: preset.clone(),
         model,
-        beds,
-        beds_reload_identical: identical,
-        bed_files,
+        beds: beds.beds,
+        beds_reload_identical: beds.reload_identical,
+        bed_files: beds.files,
         sweep,
         serrated,
         factorial,
         larger_bin,
         swing,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::panic_message;
-
-    #[test]
-    fn panic_message_reads_literal_and_formatted_payloads() {
-        let literal = std::thread::spawn(|| panic!("literal")).join().unwrap_err();
-        assert_eq!(panic_message(literal.as_ref()), "literal");
-        let seed = 4;
-        let formatted = std::thread::spawn(move || panic!("seed {seed}"))
-            .join()
-            .unwrap_err();
-        assert_eq!(panic_message(formatted.as_ref()), "seed 4");
-        let other = std::thread::spawn(|| std::panic::panic_any(7_u8))
-            .join()
-            .unwrap_err();
-        assert_eq!(panic_message(other.as_ref()), "(no message)");
-    }
 }
