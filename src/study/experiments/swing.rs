@@ -7,8 +7,9 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilModel};
-use super::tool_run::{ToolRunSpec, VtkOutput, run_tool};
+use super::tool_run::{ToolRunRecord, ToolRunSpec, VtkOutput, run_tool};
 use crate::Result;
+use crate::engine::geometry::TriangleMesh;
 use crate::engine::geometry::motion::{Motion, TravellingWave};
 use crate::engine::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
 use crate::study::calibration::anova::f_upper_tail;
@@ -193,6 +194,90 @@ pub fn body_params(preset: &ToolPreset) -> SandfishBodyParams {
     }
 }
 
+/// The run of the body through `bed`: centred in the bin half-way through the run, at the
+/// preset's depth, moving by the travelling wave `wave`.
+fn swing_spec(
+    preset: &ToolPreset,
+    bed: &SettledBed,
+    body_length_m: f64,
+    wave: TravellingWave,
+    vtk: Option<VtkOutput>,
+) -> ToolRunSpec {
+    ToolRunSpec {
+        start_offset_m: Vector3::new(
+            // Centred in the bin half-way through the run: the head starts u T/2 behind the
+            // centred position.
+            0.5 * (bed.length_m + body_length_m - wave.advance_speed_m_s * preset.swing_duration_s),
+            0.5 * bed.width_m,
+            bed.surface_z_m - preset.body_depth_m,
+        ),
+        velocity_m_s: Vector3::zeros(),
+        deformation: Motion::TravellingWave(wave),
+        duration_s: preset.swing_duration_s,
+        max_overlap_fraction: preset.max_overlap_fraction,
+        window_s: (0.0, preset.swing_duration_s),
+        triangle_every: 4,
+        keep_triangle_rows: true,
+        vtk,
+    }
+}
+
+/// The triangles of the two front flanks of the body and their areas.
+struct Flanks {
+    left: Vec<usize>,
+    right: Vec<usize>,
+    a_left: f64,
+    a_right: f64,
+}
+
+/// Flanks from the body-frame normals: left n_y < −0.5, right n_y > 0.5 (top and bottom have
+/// n ≈ ±z), on the front λ/4 of the body (head cheeks and neck, centroid x > −λ/4; the tip is
+/// at x = 0). Why not the whole flank: along a body of 1/0.7 wavelengths the sections' phases
+/// kx₀ span 515°, so the pushing and the retreating parts of one flank cancel in its total;
+/// over λ/4 they span 90° and the segment pushes and retreats as one, like the cheeks of the
+/// paper's §3.2.3 (docs/tools-in-soil.md §7).
+fn front_flanks(body: &TriangleMesh, wavelength_m: f64) -> Flanks {
+    let nt = body.triangles().len();
+    let front = |t: usize| {
+        let [a, b, c] = body.triangle_vertices(t);
+        (a.x + b.x + c.x) / 3.0 > -FLANK_SEGMENT_WAVELENGTHS * wavelength_m
+    };
+    let side = |t: usize| body.normal(t).y;
+    let left: Vec<usize> = (0..nt).filter(|&t| front(t) && side(t) < -0.5).collect();
+    let right: Vec<usize> = (0..nt).filter(|&t| front(t) && side(t) > 0.5).collect();
+    let area = |set: &[usize]| set.iter().map(|&t| body.triangle_area(t)).sum::<f64>();
+    Flanks {
+        a_left: area(&left),
+        a_right: area(&right),
+        left,
+        right,
+    }
+}
+
+/// Lateral pressure samples (t, p_left, p_right) and the flanks' touched area fractions, one
+/// per recorded row of triangle forces.
+type FlankSamples = (Vec<(f64, f64, f64)>, Vec<(f64, f64)>);
+
+fn flank_samples(rec: &ToolRunRecord, body: &TriangleMesh, f: &Flanks) -> FlankSamples {
+    let mut samples = Vec::new();
+    let mut contact_fraction = Vec::new();
+    for (row, &t) in rec.triangle_forces.iter().zip(&rec.triangle_times_s) {
+        // Soil pushing on the left flank pushes the body towards +y: lateral pressure F_y/A.
+        let p_left: f64 = f.left.iter().map(|&i| row[i].y).sum::<f64>() / f.a_left;
+        let p_right: f64 = -f.right.iter().map(|&i| row[i].y).sum::<f64>() / f.a_right;
+        let touched = |set: &[usize], a: f64| {
+            set.iter()
+                .filter(|&&i| row[i] != Vector3::zeros())
+                .map(|&i| body.triangle_area(i))
+                .sum::<f64>()
+                / a
+        };
+        samples.push((t, p_left, p_right));
+        contact_fraction.push((touched(&f.left, f.a_left), touched(&f.right, f.a_right)));
+    }
+    (samples, contact_fraction)
+}
+
 /// Swim the body through `bed` by eq. (1): the wave runs along the body at v, each section
 /// moves laterally by it (amplitude ramped in over `swing_ramp_s`), and the body advances at
 /// u = (1 − slip) v; centred in the bin half-way through the run, at the preset's depth.
@@ -213,57 +298,10 @@ pub fn run_swing(
         ramp_s: preset.swing_ramp_s,
     };
     let f0 = preset.wave_speed_m_s / params.wavelength_m;
-    let spec = ToolRunSpec {
-        start_offset_m: Vector3::new(
-            // Centred in the bin half-way through the run: the head starts u T/2 behind the
-            // centred position.
-            0.5 * (bed.length_m + params.body_length_m
-                - wave.advance_speed_m_s * preset.swing_duration_s),
-            0.5 * bed.width_m,
-            bed.surface_z_m - preset.body_depth_m,
-        ),
-        velocity_m_s: Vector3::zeros(),
-        deformation: Motion::TravellingWave(wave),
-        duration_s: preset.swing_duration_s,
-        max_overlap_fraction: preset.max_overlap_fraction,
-        window_s: (0.0, preset.swing_duration_s),
-        triangle_every: 4,
-        keep_triangle_rows: true,
-        vtk,
-    };
+    let spec = swing_spec(preset, bed, params.body_length_m, wave, vtk);
     let rec = run_tool(bed, model, &body, &spec, progress)?;
-    // Flanks from the body-frame normals: left n_y < −0.5, right n_y > 0.5 (top and bottom have
-    // n ≈ ±z), on the front λ/4 of the body (head cheeks and neck, centroid x > −λ/4; the tip
-    // is at x = 0). Why not the whole flank: along a body of 1/0.7 wavelengths the sections'
-    // phases kx₀ span 515°, so the pushing and the retreating parts of one flank cancel in its
-    // total; over λ/4 they span 90° and the segment pushes and retreats as one, like the cheeks
-    // of the paper's §3.2.3 (docs/tools-in-soil.md §7).
-    let nt = body.triangles().len();
-    let front = |t: usize| {
-        let [a, b, c] = body.triangle_vertices(t);
-        (a.x + b.x + c.x) / 3.0 > -FLANK_SEGMENT_WAVELENGTHS * params.wavelength_m
-    };
-    let side = |t: usize| body.normal(t).y;
-    let left: Vec<usize> = (0..nt).filter(|&t| front(t) && side(t) < -0.5).collect();
-    let right: Vec<usize> = (0..nt).filter(|&t| front(t) && side(t) > 0.5).collect();
-    let area = |set: &[usize]| set.iter().map(|&t| body.triangle_area(t)).sum::<f64>();
-    let (a_left, a_right) = (area(&left), area(&right));
-    let mut samples = Vec::new();
-    let mut contact_fraction = Vec::new();
-    for (row, &t) in rec.triangle_forces.iter().zip(&rec.triangle_times_s) {
-        // Soil pushing on the left flank pushes the body towards +y: lateral pressure F_y/A.
-        let p_left: f64 = left.iter().map(|&i| row[i].y).sum::<f64>() / a_left;
-        let p_right: f64 = -right.iter().map(|&i| row[i].y).sum::<f64>() / a_right;
-        let touched = |set: &[usize], a: f64| {
-            set.iter()
-                .filter(|&&i| row[i] != Vector3::zeros())
-                .map(|&i| body.triangle_area(i))
-                .sum::<f64>()
-                / a
-        };
-        samples.push((t, p_left, p_right));
-        contact_fraction.push((touched(&left, a_left), touched(&right, a_right)));
-    }
+    let flanks = front_flanks(&body, params.wavelength_m);
+    let (samples, contact_fraction) = flank_samples(&rec, &body, &flanks);
     let chosen: Vec<usize> = (0..samples.len())
         .filter(|&i| samples[i].0 >= preset.swing_analysis_start_s)
         .collect();

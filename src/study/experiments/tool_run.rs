@@ -93,14 +93,7 @@ pub fn inside_closed_mesh(mesh: &TriangleMesh, x: &Vector3<f64>) -> bool {
     total > 2.0 * std::f64::consts::PI
 }
 
-/// Run `tool` (in its tool frame) through `bed`; `progress(t, duration)` is called every 1 %.
-pub fn run_tool(
-    bed: &SettledBed,
-    model: &SoilModel,
-    tool: &TriangleMesh,
-    spec: &ToolRunSpec,
-    progress: &mut dyn FnMut(f64, f64),
-) -> Result<ToolRunRecord> {
+fn check_window(spec: &ToolRunSpec) -> Result<()> {
     if !(spec.duration_s > 0.0
         && spec.window_s.0 < spec.window_s.1
         && spec.window_s.1 <= spec.duration_s + 1e-12)
@@ -111,8 +104,13 @@ pub fn run_tool(
             "0 ≤ start < end ≤ duration",
         ));
     }
-    // The wall in its start placement, built in the tool frame then translated without advancing
-    // its deformation clock (dt = 0), so a travelling wave keeps the phase of eq. (2) at t = 0.
+    Ok(())
+}
+
+/// The tool wall in its start placement, built in the tool frame then translated without
+/// advancing its deformation clock (dt = 0), so a travelling wave keeps the phase of eq. (2) at
+/// t = 0.
+fn start_wall(tool: &TriangleMesh, spec: &ToolRunSpec) -> Result<MeshWall> {
     let mut mesh_wall = MeshWall::new(tool.clone(), spec.deformation)?;
     mesh_wall.advance(
         &Rotation3::identity(),
@@ -120,7 +118,12 @@ pub fn run_tool(
         &spec.start_offset_m,
         0.0,
     );
-    let start_mesh = mesh_wall.mesh().clone();
+    Ok(mesh_wall)
+}
+
+/// Which grains of `bed` stay: those the tool at its start neither overlaps nor encloses.
+fn grains_kept(bed: &SettledBed, mesh_wall: &MeshWall) -> Vec<bool> {
+    let start_mesh = mesh_wall.mesh();
     let mut probe = WallShape::Mesh(Box::new(mesh_wall.clone()));
     let (lo, hi) = start_mesh.bounding_box();
     let mut keep = vec![true; bed.positions.len()];
@@ -131,28 +134,88 @@ pub fn run_tool(
         }
         let mut touches = false;
         probe.sphere_contacts(c, r, 0.0, &mut |_, s| touches |= s.overlap > 0.0);
-        if touches || inside_closed_mesh(&start_mesh, c) {
+        if touches || inside_closed_mesh(start_mesh, c) {
             keep[i] = false;
         }
     }
+    keep
+}
+
+/// The world of a tool run: the bin, the kept grains of `bed` in bed order, and the tool wall
+/// (its index is returned) moving at the spec's velocity.
+fn tool_world(
+    bed: &SettledBed,
+    model: &SoilModel,
+    spec: &ToolRunSpec,
+    mesh_wall: MeshWall,
+    keep: &[bool],
+) -> Result<(World, usize)> {
+    let hi = mesh_wall.mesh().bounding_box().1;
     let top = bed.surface_z_m.max(hi.z) + 0.02;
     let mut b = bin_world_builder(model, bed.length_m, bed.width_m, top)?;
     b.max_overlap_fraction(spec.max_overlap_fraction);
-    let specs = bed.sphere_specs(0);
-    let mut grains = 0;
-    for (s, _) in specs.into_iter().zip(&keep).filter(|(_, k)| **k) {
+    for (s, _) in bed
+        .sphere_specs(0)
+        .into_iter()
+        .zip(keep)
+        .filter(|(_, k)| **k)
+    {
         b.add_sphere(s);
-        grains += 1;
     }
-    let pivot = spec.start_offset_m;
     let tool_wall = b.add_wall(
         Wall::new(WallShape::Mesh(Box::new(mesh_wall)), 1).with_motion(WallMotion {
             velocity: spec.velocity_m_s,
             angular_velocity: Vector3::zeros(),
-            pivot,
+            pivot: spec.start_offset_m,
         }),
     );
-    let mut world = b.build()?;
+    Ok((b.build()?, tool_wall))
+}
+
+/// Records the force on the tool after step `step` (at time `t`) and, inside the window every
+/// `triangle_every` steps, its per-triangle forces.
+fn record_step(
+    rec: &mut ToolRunRecord,
+    world: &World,
+    tool_wall: usize,
+    spec: &ToolRunSpec,
+    step: u64,
+) {
+    let t = world.time();
+    let dt = rec.time_step_s;
+    let wall = &world.walls()[tool_wall];
+    rec.time_s.push(t);
+    rec.force_n.push(wall.force);
+    let in_window = t > spec.window_s.0 - 0.5 * dt && t <= spec.window_s.1 + 0.5 * dt;
+    if spec.triangle_every > 0
+        && step % spec.triangle_every == 0
+        && in_window
+        && let WallShape::Mesh(m) = &wall.shape
+    {
+        for (sum, f) in rec.triangle_force_sum.iter_mut().zip(m.triangle_forces()) {
+            *sum += f;
+        }
+        rec.triangle_samples += 1;
+        rec.triangle_times_s.push(t);
+        if spec.keep_triangle_rows {
+            rec.triangle_forces.push(m.triangle_forces().to_vec());
+        }
+    }
+}
+
+/// Run `tool` (in its tool frame) through `bed`; `progress(t, duration)` is called every 1 %.
+pub fn run_tool(
+    bed: &SettledBed,
+    model: &SoilModel,
+    tool: &TriangleMesh,
+    spec: &ToolRunSpec,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<ToolRunRecord> {
+    check_window(spec)?;
+    let mesh_wall = start_wall(tool, spec)?;
+    let start_mesh = mesh_wall.mesh().clone();
+    let keep = grains_kept(bed, &mesh_wall);
+    let (mut world, tool_wall) = tool_world(bed, model, spec, mesh_wall, &keep)?;
     let dt = world.time_step();
     let steps = (spec.duration_s / dt).round() as u64;
     let report_every = (steps / 100).max(1);
@@ -169,38 +232,20 @@ pub fn run_tool(
         triangle_times_s: Vec::new(),
         start_mesh,
         removed_grains: keep.iter().filter(|k| !**k).count(),
-        grains,
+        grains: keep.iter().filter(|k| **k).count(),
         steps,
         time_step_s: dt,
     };
     for step in 1..=steps {
         world.step()?;
-        let t = world.time();
-        let wall = &world.walls()[tool_wall];
-        rec.time_s.push(t);
-        rec.force_n.push(wall.force);
-        let in_window = t > spec.window_s.0 - 0.5 * dt && t <= spec.window_s.1 + 0.5 * dt;
-        if spec.triangle_every > 0
-            && step % spec.triangle_every == 0
-            && in_window
-            && let WallShape::Mesh(m) = &wall.shape
-        {
-            for (sum, f) in rec.triangle_force_sum.iter_mut().zip(m.triangle_forces()) {
-                *sum += f;
-            }
-            rec.triangle_samples += 1;
-            rec.triangle_times_s.push(t);
-            if spec.keep_triangle_rows {
-                rec.triangle_forces.push(m.triangle_forces().to_vec());
-            }
-        }
+        record_step(&mut rec, &world, tool_wall, spec, step);
         if let (Some(v), Some(every)) = (&spec.vtk, vtk_every)
             && (step % every == 0 || step == 1)
         {
             write_snapshot(&world, tool_wall, v, step)?;
         }
         if step % report_every == 0 {
-            progress(t, spec.duration_s);
+            progress(world.time(), spec.duration_s);
         }
     }
     Ok(rec)
