@@ -198,9 +198,9 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.4,
-            // Swing bin 150 mm wide since session 4, after force chains to the 90 mm bin's side
-            // walls stopped two seeds of three (docs/tools-in-soil.md §7.4); 350 mm long for
-            // 0.85 s (eight periods) since session 5, from the power calculation of §7.5.
+            // Swing bin 150 mm wide: in a 90 mm bin force chains to the side walls stop two
+            // seeds of three (docs/tools-in-soil.md §7.4); 350 mm long for 0.85 s (eight
+            // periods), from the power calculation of §7.5.
             swing_bin: bin(0.35, 0.15, 0.03, 3.0, 20e6),
             body_depth_m: 0.008,
             wave_speed_m_s: 0.48,
@@ -216,8 +216,8 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
         ToolPreset {
             name: "reference".into(),
             tool_scale: 0.3,
-            // Bin 230 × 105 mm, 0.15 s runs, 50 % overlap guard: retuned in session 3 after
-            // the 100 mm bin's runs stopped on the guard (docs/tools-in-soil.md §3).
+            // Bin 230 × 105 mm, 0.15 s runs, 50 % overlap guard: runs in a 100 mm bin stop on
+            // the guard (docs/tools-in-soil.md §3).
             bin: bin(0.23, 0.105, 0.055, 3.0, 20e6),
             tool_depth_m: 0.026,
             start_clearance_m: 0.008,
@@ -230,8 +230,8 @@ fn tool_presets_keep_the_values_of_the_rust_constructors() {
             sweep_angles_deg: sweep(),
             larger_bin_factor: 1.4,
             body_scale: 0.6,
-            // Swing: the quick rules scaled by the body (0.6/0.4), session 5 (§7.5); the
-            // 230 × 70 mm bin before stopped on the overlap guard at 0.078 s.
+            // Swing: the quick rules scaled by the body (0.6/0.4) (§7.5); a 230 × 70 mm bin
+            // stops on the overlap guard at 0.078 s.
             swing_bin: bin(0.48, 0.17, 0.045, 3.0, 20e6),
             body_depth_m: 0.012,
             wave_speed_m_s: 0.36,
@@ -840,7 +840,7 @@ fn repose_files_choose_the_jkr_friction_load() {
     let net = ReposeExperiment::from_toml_str(&with("\"net\""), "t").unwrap();
     assert_eq!(net.preset.jkr_friction_load, JkrFrictionLoad::Net);
     assert!(net.summary().contains("JKR friction load Net"));
-    // Absent: F_JKR + 2F_c, every run recorded before session 14.
+    // Absent: F_JKR + 2F_c, the load of every recorded run without the key.
     let quick = ReposeExperiment::from_toml_str(REPOSE_QUICK_TOML, "t").unwrap();
     assert_eq!(quick.preset.jkr_friction_load, JkrFrictionLoad::Thornton);
     assert_error(
@@ -943,7 +943,8 @@ fn repose_files_choose_the_rest_measure() {
         repose_err(&steady_with("rest_angle_tolerance_deg = -0.1")),
         &["rest_angle_tolerance_deg", "-0.1"],
     );
-    // Absent: translational and rotational energy, as every run before session 13.
+    // Absent: translational and rotational energy, the measure of every recorded run without
+    // the key.
     let quick = ReposeExperiment::from_toml_str(REPOSE_QUICK_TOML, "t").unwrap();
     assert_eq!(quick.preset.rest_measure, RestMeasure::KineticEnergy);
     assert_error(

@@ -133,6 +133,31 @@ pub fn lifting_tube(
         .collect())
 }
 
+/// The loose random packing inside the cylinder (radius 0.1 mm short of the faces).
+fn fill_factory(run: &ReposeRun, grains: &Grains) -> FactoryEntry {
+    let p = &run.preset;
+    let (diameter_m, mass_fraction) = grains.classes.iter().cloned().unzip();
+    FactoryEntry {
+        material: "soil".into(),
+        seed: run.seed,
+        region: RegionEntry::Cylinder {
+            base_center_m: [0.0; 3],
+            radius_m: p.cylinder_radius_m - 1e-4,
+            height_m: p.fill_height_m,
+        },
+        size_distribution: SizeDistributionEntry::Classes {
+            diameter_m,
+            mass_fraction,
+            scale: p.coarse_grain_k,
+        },
+        count: None,
+        mass_kg: None,
+        packing_fraction: Some(p.fill_packing_fraction),
+        velocity_m_s: [0.0; 3],
+        max_attempts_per_particle: Some(100_000),
+    }
+}
+
 /// The scenario file of `run` with step `dt_s` and largest radius `r_max_m` (the grid's margin
 /// below the plate and above the fill). `[run]` is one step: the protocol's phases decide how
 /// long the world runs.
@@ -147,7 +172,6 @@ fn scenario_file(
     let p = &run.preset;
     // The pile spreads to a few cylinder radii; the grid covers ±6 R and the fill height.
     let half = 6.0 * p.cylinder_radius_m;
-    let (diameter_m, mass_fraction) = grains.classes.iter().cloned().unzip();
     let plate = GeometryEntry::Plane {
         material: "steel".into(),
         point_m: [0.0; 3],
@@ -193,26 +217,7 @@ fn scenario_file(
             interaction_entry(["soil", "steel"], pairs[1]),
         ],
         particles: Vec::new(),
-        // The loose random packing inside the cylinder (radius 0.1 mm short of the faces).
-        factories: vec![FactoryEntry {
-            material: "soil".into(),
-            seed: run.seed,
-            region: RegionEntry::Cylinder {
-                base_center_m: [0.0; 3],
-                radius_m: p.cylinder_radius_m - 1e-4,
-                height_m: p.fill_height_m,
-            },
-            size_distribution: SizeDistributionEntry::Classes {
-                diameter_m,
-                mass_fraction,
-                scale: p.coarse_grain_k,
-            },
-            count: None,
-            mass_kg: None,
-            packing_fraction: Some(p.fill_packing_fraction),
-            velocity_m_s: [0.0; 3],
-            max_attempts_per_particle: Some(100_000),
-        }],
+        factories: vec![fill_factory(run, grains)],
         geometry,
         outflow: None,
         guards: GuardSection::default(),
