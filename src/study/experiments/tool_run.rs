@@ -188,7 +188,7 @@ fn record_step(
     rec.force_n.push(wall.force);
     let in_window = t > spec.window_s.0 - 0.5 * dt && t <= spec.window_s.1 + 0.5 * dt;
     if spec.triangle_every > 0
-        && step % spec.triangle_every == 0
+        && step.is_multiple_of(spec.triangle_every)
         && in_window
         && let WallShape::Mesh(m) = &wall.shape
     {
