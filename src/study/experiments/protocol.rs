@@ -82,3 +82,76 @@ pub fn interaction_entry(materials: [&str; 2], pair: &InteractionPair) -> Intera
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::scenario::schema::{
+        GeometryEntry, GuardSection, OutputSection, ParticleEntry, RunSection, TimeStepSection,
+        WorldSection,
+    };
+
+    /// Every f64 of a composed file comes back with its bits: a signed zero, a sum that is not
+    /// its decimal (0.1 + 0.2) and a cube root.
+    #[test]
+    fn a_composed_file_keeps_every_bit_through_its_text() {
+        let odd = [-0.0, 0.1 + 0.2, 2f64.cbrt()];
+        let steel = Material::new(7.9e10, 0.3, 7850.0).unwrap();
+        let pair = InteractionPair::new(0.5, 0.5, 0.1, 0.0, CohesionModel::None).unwrap();
+        let file = ScenarioFile {
+            name: "bits".into(),
+            description: String::new(),
+            world: WorldSection {
+                gravity_m_s2: [0.0, 0.0, -9.81],
+                domain_min_m: [-1.0; 3],
+                domain_max_m: [1.0; 3],
+                integrator: Default::default(),
+                rolling_resistance: Default::default(),
+                twisting_resistance: Default::default(),
+            },
+            time_step: TimeStepSection {
+                seconds: Some(1e-6),
+                rayleigh_fraction: None,
+                max_impact_velocity_m_s: None,
+            },
+            run: RunSection {
+                duration_s: None,
+                steps: Some(1),
+            },
+            materials: vec![material_entry("steel", &steel)],
+            interactions: vec![interaction_entry(["steel", "steel"], &pair)],
+            particles: vec![ParticleEntry {
+                material: "steel".into(),
+                radius_m: 0.01,
+                position_m: [0.0, 0.0, 0.5],
+                velocity_m_s: odd,
+                angular_velocity_rad_s: [0.0; 3],
+                fixed: false,
+            }],
+            factories: Vec::new(),
+            geometry: vec![GeometryEntry::Plane {
+                material: "steel".into(),
+                point_m: odd,
+                normal: [-0.0, -0.0, 1.0],
+                half_extent_m: None,
+                u_axis: None,
+                motion: None,
+            }],
+            outflow: None,
+            guards: GuardSection::default(),
+            output: OutputSection::default(),
+        };
+        let scenario = scenario_of(&file, "bits").unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let back = scenario.file();
+        assert_eq!(bits(&back.particles[0].velocity_m_s), bits(&odd));
+        let GeometryEntry::Plane {
+            point_m, normal, ..
+        } = &back.geometry[0]
+        else {
+            panic!("a plane");
+        };
+        assert_eq!(bits(point_m), bits(&odd));
+        assert_eq!(bits(normal), bits(&[-0.0, -0.0, 1.0]));
+    }
+}
