@@ -111,9 +111,15 @@ pub(super) fn interact(
         } else {
             ri * rj / (ri + rj)
         };
+        // The per-contact forms take μ_r N as (μ_r N |b_i|)/|b_i|, the capacity divided by its
+        // arm: that quotient differs from μ_r N in the last bit for about 8.5 % of contacts
+        // (85 345 of 10⁶ random inputs), and the committed tables of these forms
+        // (validation/investigations/*rvd*, *relative_spin*) were produced with it. Using
+        // `law.rolling_load` here is a re-pin of those tables, not a refactor.
+        let branch_arm = geom.branch_i.norm();
         let rolling = rolling::RollingContact {
             friction_load: form.friction_load(
-                law.rolling_load,
+                law.rolling_capacity_on(&geom.branch_i) / branch_arm,
                 params.rolling_friction,
                 law.normal_force,
             ),
