@@ -41,6 +41,19 @@ pub struct BenchArgs {
     pub twisting: String,
 }
 
+/// The value of a `snake_case` enum named `value` on the command line, or an error naming `flag`
+/// and the `allowed` names.
+fn parse_name<T: serde::de::DeserializeOwned>(
+    flag: &str,
+    value: &str,
+    allowed: &str,
+) -> sandfish::Result<T> {
+    use serde::de::IntoDeserializer;
+    let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+        value.into_deserializer();
+    T::deserialize(name).map_err(|_| sandfish::SandfishError::invalid(flag, value, allowed))
+}
+
 /// Run the benchmark and print one markdown row per case.
 pub fn run(args: BenchArgs) -> sandfish::Result<()> {
     use sandfish::engine::bench::{BenchConfig, run_bench, target_us};
@@ -56,29 +69,13 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
             ));
         }
     };
-    let rolling = {
-        use serde::Deserialize;
-        use serde::de::IntoDeserializer;
-        let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
-            args.rolling.as_str().into_deserializer();
-        sandfish::engine::contact::rolling::RollingResistance::deserialize(name).map_err(|_| {
-            sandfish::SandfishError::invalid(
-                "--rolling",
-                &args.rolling,
-                "constraint, explicit_torque, relative_spin, rvd, relative_spin_spring, \
-                 rvd_spring or liggghts_epsd2",
-            )
-        })?
-    };
-    let twisting = {
-        use serde::Deserialize;
-        use serde::de::IntoDeserializer;
-        let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
-            args.twisting.as_str().into_deserializer();
-        sandfish::engine::contact::twisting::TwistingResistance::deserialize(name).map_err(
-            |_| sandfish::SandfishError::invalid("--twisting", &args.twisting, "none or marshall"),
-        )?
-    };
+    let rolling = parse_name(
+        "--rolling",
+        &args.rolling,
+        "constraint, explicit_torque, relative_spin, rvd, relative_spin_spring, rvd_spring or \
+         liggghts_epsd2",
+    )?;
+    let twisting = parse_name("--twisting", &args.twisting, "none or marshall")?;
     let config = BenchConfig {
         particle_counts: args.particles,
         jkr,

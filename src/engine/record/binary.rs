@@ -1,4 +1,5 @@
-//! A compact, exact binary encoding for any `serde` type, used by checkpoints.
+//! A compact, exact binary encoding for any `serde` type, used by checkpoints. (One concept, a
+//! little over 600 lines: the serializer and the deserializer are the two halves of one format.)
 //!
 //! Numbers are written as their little-endian bytes (an `f64` as its 64 IEEE bits, so NaN
 //! payloads, −0 and ±∞ survive), sequences, maps and strings carry a `u64` length, options a tag
