@@ -32,7 +32,7 @@ fn params(surface_energy: f64) -> ContactParams {
         static_friction: 0.7,
         rolling_friction: 0.5,
         surface_energy_j_m2: surface_energy,
-        cohesion: cohesion,
+        cohesion,
         ..PairFields::default()
     })
     .unwrap();
