@@ -621,3 +621,49 @@ fn every_value_of_base_mutated_never_panics() {
         }
     }
 }
+
+/// Positions after `steps` steps of `text`, in stable-id order.
+fn positions_after(text: &str, steps: u64) -> Vec<[f64; 3]> {
+    let s = Scenario::from_toml_str(text).unwrap();
+    let mut world = s.build_world().unwrap();
+    world.run(steps).unwrap();
+    let p = world.particles();
+    let mut rows: Vec<(u64, [f64; 3])> = (0..p.len())
+        .map(|k| {
+            (
+                p.id[k] as u64,
+                [p.position[k].x, p.position[k].y, p.position[k].z],
+            )
+        })
+        .collect();
+    rows.sort_by_key(|r| r.0);
+    rows.into_iter().map(|r| r.1).collect()
+}
+
+/// `[[interactions]]` entries choose their own rolling form: naming the form on every pair is
+/// bit-identical to naming it once in `[world]`, and differs from the world's default
+/// (`constraint`) once the grains have touched; a misspelt form is refused naming the key.
+#[test]
+fn interactions_choose_their_own_sub_models() {
+    let steps = 60_000;
+    let per_pair = BASE.replace(
+        "rolling_friction = 0.462\n",
+        "rolling_friction = 0.462\nrolling_resistance = \"rvd\"\n",
+    );
+    let per_pair = per_pair.replace(
+        "rolling_friction = 0.5\n",
+        "rolling_friction = 0.5\nrolling_resistance = \"rvd\"\n",
+    );
+    let world_wide = with(
+        "integrator = \"velocity_verlet\"",
+        "integrator = \"velocity_verlet\"\nrolling_resistance = \"rvd\"",
+    );
+    let by_pair = positions_after(&per_pair, steps);
+    assert_eq!(by_pair, positions_after(&world_wide, steps));
+    assert_ne!(by_pair, positions_after(BASE, steps));
+    let msg = err_of(&BASE.replace(
+        "rolling_friction = 0.5\n",
+        "rolling_friction = 0.5\nrolling_resistance = \"rvdd\"\n",
+    ));
+    assert_names(&msg, &["rolling_resistance"]);
+}
