@@ -18,37 +18,31 @@ use sandfish::engine::world::{World, WorldBuilder};
 use setup::{DT, RADIUS, flat_grid, mass, soil, steel};
 
 /// A small heap of 12 spheres (0.5–1.5 mm) falling onto a floor with friction, rolling friction
-/// and JKR (Table 9 particle–particle and particle–steel pairs).
-fn heap_world(floor: WallShape, floor_motion: WallMotion) -> World {
+/// A builder with Table 9's soil and steel and their particle–particle and particle–steel pairs
+/// (surface energy `gamma` J/m² and `cohesion` on both), returning the two material indices.
+fn table9_soil_and_steel(gamma: f64, cohesion: CohesionModel) -> (WorldBuilder, usize, usize) {
     let mut b = WorldBuilder::new();
     let s = b.add_material(soil());
     let w = b.add_material(steel());
-    b.set_interaction(
-        s,
-        s,
+    let pair = |restitution, static_friction, rolling_friction| {
         InteractionPair::new(PairFields {
-            restitution: 0.187,
-            static_friction: 0.54,
-            rolling_friction: 0.462,
-            surface_energy_j_m2: 4.0,
-            cohesion: CohesionModel::JkrEdem,
+            restitution,
+            static_friction,
+            rolling_friction,
+            surface_energy_j_m2: gamma,
+            cohesion,
             ..PairFields::default()
         })
-        .unwrap(),
-    );
-    b.set_interaction(
-        s,
-        w,
-        InteractionPair::new(PairFields {
-            restitution: 0.355,
-            static_friction: 0.7,
-            rolling_friction: 0.5,
-            surface_energy_j_m2: 4.0,
-            cohesion: CohesionModel::JkrEdem,
-            ..PairFields::default()
-        })
-        .unwrap(),
-    );
+        .unwrap()
+    };
+    b.set_interaction(s, s, pair(0.187, 0.54, 0.462));
+    b.set_interaction(s, w, pair(0.355, 0.7, 0.5));
+    (b, s, w)
+}
+
+/// and JKR (Table 9 particle–particle and particle–steel pairs).
+fn heap_world(floor: WallShape, floor_motion: WallMotion) -> World {
+    let (mut b, s, w) = table9_soil_and_steel(4.0, CohesionModel::JkrEdem);
     for k in 0..12 {
         let r = [0.5e-3, 1.0e-3, 1.5e-3][k % 3];
         let x = -6e-3 + 4e-3 * (k % 4) as f64 + 3e-4 * k as f64;
@@ -133,35 +127,7 @@ fn world_moving_mesh_from_afar_is_found_by_the_travel_rebuild() {
 fn galilean_pair_from_gap(gap: f64, steps: usize) {
     let v = Vector3::new(0.1, 0.05, 0.3);
     let build = |floor_motion: WallMotion, sphere_v: Vector3<f64>| {
-        let mut b = WorldBuilder::new();
-        let s = b.add_material(soil());
-        let w = b.add_material(steel());
-        b.set_interaction(
-            s,
-            s,
-            InteractionPair::new(PairFields {
-                restitution: 0.187,
-                static_friction: 0.54,
-                rolling_friction: 0.462,
-                surface_energy_j_m2: 0.0,
-                cohesion: CohesionModel::None,
-                ..PairFields::default()
-            })
-            .unwrap(),
-        );
-        b.set_interaction(
-            s,
-            w,
-            InteractionPair::new(PairFields {
-                restitution: 0.355,
-                static_friction: 0.7,
-                rolling_friction: 0.5,
-                surface_energy_j_m2: 0.0,
-                cohesion: CohesionModel::None,
-                ..PairFields::default()
-            })
-            .unwrap(),
-        );
+        let (mut b, s, w) = table9_soil_and_steel(0.0, CohesionModel::None);
         b.add_sphere(
             SphereSpec::at_rest(Vector3::new(0.0, 0.0, RADIUS + gap), RADIUS, s)
                 .with_velocity(sphere_v),
@@ -214,35 +180,7 @@ fn galilean_pair_from_gap(gap: f64, steps: usize) {
 
 /// One sphere settled for 0.1 s on a 10 × 10 meshed floor (no cohesion).
 fn sphere_settled_on_meshed_floor() -> World {
-    let mut b = WorldBuilder::new();
-    let s = b.add_material(soil());
-    let w = b.add_material(steel());
-    b.set_interaction(
-        s,
-        s,
-        InteractionPair::new(PairFields {
-            restitution: 0.187,
-            static_friction: 0.54,
-            rolling_friction: 0.462,
-            surface_energy_j_m2: 0.0,
-            cohesion: CohesionModel::None,
-            ..PairFields::default()
-        })
-        .unwrap(),
-    );
-    b.set_interaction(
-        s,
-        w,
-        InteractionPair::new(PairFields {
-            restitution: 0.355,
-            static_friction: 0.7,
-            rolling_friction: 0.5,
-            surface_energy_j_m2: 0.0,
-            cohesion: CohesionModel::None,
-            ..PairFields::default()
-        })
-        .unwrap(),
-    );
+    let (mut b, s, w) = table9_soil_and_steel(0.0, CohesionModel::None);
     b.add_sphere(SphereSpec::at_rest(
         Vector3::new(1.3e-3, 0.7e-3, RADIUS),
         RADIUS,
@@ -355,35 +293,7 @@ fn world_deformation_velocity_enters_the_contact() {
     // WallMotion: the surface velocity reported by the mesh replaces the rigid velocity.
     let v = Vector3::new(0.2, 0.0, 0.25);
     let build = |shape: WallShape, motion: WallMotion| {
-        let mut b = WorldBuilder::new();
-        let s = b.add_material(soil());
-        let w = b.add_material(steel());
-        b.set_interaction(
-            s,
-            s,
-            InteractionPair::new(PairFields {
-                restitution: 0.187,
-                static_friction: 0.54,
-                rolling_friction: 0.462,
-                surface_energy_j_m2: 0.0,
-                cohesion: CohesionModel::None,
-                ..PairFields::default()
-            })
-            .unwrap(),
-        );
-        b.set_interaction(
-            s,
-            w,
-            InteractionPair::new(PairFields {
-                restitution: 0.355,
-                static_friction: 0.7,
-                rolling_friction: 0.5,
-                surface_energy_j_m2: 0.0,
-                cohesion: CohesionModel::None,
-                ..PairFields::default()
-            })
-            .unwrap(),
-        );
+        let (mut b, s, w) = table9_soil_and_steel(0.0, CohesionModel::None);
         b.add_sphere(SphereSpec::at_rest(
             Vector3::new(0.0, 0.0, RADIUS + 1.0337e-4),
             RADIUS,
@@ -448,35 +358,7 @@ fn world_swinging_sandfish_cheek_kicks_a_grain() {
     };
     let v_wall = wave.centreline_vy(-p.wavelength_m, 0.0);
     assert!((v_wall - 0.03 * 52.3599 * 0.3).abs() < 1e-4);
-    let mut b = WorldBuilder::new();
-    let s = b.add_material(soil());
-    let w = b.add_material(steel());
-    b.set_interaction(
-        s,
-        s,
-        InteractionPair::new(PairFields {
-            restitution: 0.187,
-            static_friction: 0.54,
-            rolling_friction: 0.462,
-            surface_energy_j_m2: 0.0,
-            cohesion: CohesionModel::None,
-            ..PairFields::default()
-        })
-        .unwrap(),
-    );
-    b.set_interaction(
-        s,
-        w,
-        InteractionPair::new(PairFields {
-            restitution: 0.355,
-            static_friction: 0.7,
-            rolling_friction: 0.5,
-            surface_energy_j_m2: 0.0,
-            cohesion: CohesionModel::None,
-            ..PairFields::default()
-        })
-        .unwrap(),
-    );
+    let (mut b, s, w) = table9_soil_and_steel(0.0, CohesionModel::None);
     let x0 = -p.wavelength_m;
     let cheek_y = p.centreline_y(x0) + 0.5 * p.width_m;
     let slope = p.amplitude_m * 2.0 * std::f64::consts::PI / p.wavelength_m
