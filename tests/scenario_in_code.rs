@@ -2,13 +2,11 @@
 //! the file it describes, and a scenario written out with `to_toml_string` reads back to the
 //! same file, hash and run (docs/scenario-format.md, "Scenarios built in code").
 
-use sandfish::engine::contact::rolling::RollingResistance;
-use sandfish::engine::contact::twisting::TwistingResistance;
 use sandfish::engine::record::checkpoint::{self, RunProgress};
 use sandfish::engine::scenario::Scenario;
 use sandfish::engine::scenario::schema::{
-    CohesionName, GuardSection, IntegratorName, InteractionEntry, MaterialEntry, OutputSection,
-    ParticleEntry, RunSection, ScenarioFile, TimeStepSection, WorldSection,
+    CohesionName, GuardSection, InteractionEntry, MaterialEntry, OutputSection, ParticleEntry,
+    RunSection, ScenarioFile, TimeStepSection, WorldSection,
 };
 use sandfish::engine::world::World;
 use std::path::Path;
@@ -32,9 +30,7 @@ fn hertz_two_spheres_in_code() -> ScenarioFile {
             gravity_m_s2: [0.0; 3],
             domain_min_m: [-0.05; 3],
             domain_max_m: [0.05; 3],
-            integrator: IntegratorName::VelocityVerlet,
-            rolling_resistance: RollingResistance::default(),
-            twisting_resistance: TwistingResistance::default(),
+            ..WorldSection::default()
         },
         time_step: TimeStepSection {
             rayleigh_fraction: Some(0.1),

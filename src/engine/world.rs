@@ -232,6 +232,11 @@ impl World {
         self.dt
     }
 
+    /// The largest particle radius the grid and interaction ranges are sized for (m).
+    pub fn max_radius(&self) -> f64 {
+        self.max_radius_m
+    }
+
     /// Gravitational acceleration (m/s²).
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity

@@ -25,6 +25,15 @@ impl Scenario {
             b.add_wall(wall.clone());
         }
         let w = &self.file.world;
+        if let Some(r) = w.max_radius_m {
+            b.max_radius(r);
+        }
+        if let Some(skin) = w.skin_m {
+            b.skin(skin);
+        }
+        if let Some(sort) = w.sort_by_cell {
+            b.sort_by_cell(sort);
+        }
         b.domain(v3(w.domain_min_m), v3(w.domain_max_m))
             .gravity(v3(w.gravity_m_s2))
             .time_step(self.time_step_s)

@@ -90,7 +90,10 @@ impl Scenario {
         let domain = check_name_and_world(&file)?;
         let materials = Materials::from_entries(&file.materials)?;
         let pairs = materials.pairs(&file.interactions)?;
-        let mut spheres = particles::explicit_spheres(&file.particles, &materials, &domain)?;
+        outputs::check_guards(&file.guards)?;
+        let overlap = file.guards.max_initial_overlap_fraction;
+        let mut spheres =
+            particles::explicit_spheres(&file.particles, &materials, &domain, overlap)?;
         let filled = factories::factory_spheres(&file.factories, &materials, &domain, &spheres)?;
         spheres.extend(filled);
         if spheres.is_empty() {
@@ -100,11 +103,11 @@ impl Scenario {
                 "at least one particle (from [[particles]] or [[factories]])",
             ));
         }
+        check_max_radius(file.world.max_radius_m, &spheres)?;
         let mut stl_bytes = Vec::new();
         let walls = walls::walls(&file.geometry, base_dir, &materials, &mut stl_bytes)?;
         materials.check_pairs_cover_contacts(&pairs, &spheres, &walls)?;
         timing::check_max_impact_velocity(&file.time_step)?;
-        outputs::check_guards(&file.guards)?;
         let rayleigh_time_step_s = timing::rayleigh_time_step_s(&spheres, &materials.materials);
         let time_step_s = timing::time_step_s(&file.time_step, rayleigh_time_step_s)?;
         let steps = timing::run_steps(&file.run, time_step_s)?;
@@ -195,6 +198,23 @@ fn check_name_and_world(file: &ScenarioFile) -> Result<(Vector3<f64>, Vector3<f6
         ));
     }
     Ok((v3(w.domain_min_m), v3(w.domain_max_m)))
+}
+
+/// Refuses a `world.max_radius_m` that is not finite or is below an initial particle's radius.
+fn check_max_radius(max_radius_m: Option<f64>, spheres: &[SphereSpec]) -> Result<()> {
+    let Some(r) = max_radius_m else {
+        return Ok(());
+    };
+    let largest = spheres.iter().map(|s| s.radius_m).fold(0.0, f64::max);
+    if r.is_finite() && r >= largest {
+        Ok(())
+    } else {
+        Err(SandfishError::invalid(
+            "world.max_radius_m",
+            r,
+            format!("finite and at least the largest initial radius, {largest} m"),
+        ))
+    }
 }
 
 /// FNV-1a of the binary encoding of everything that determines the trajectory and the outputs

@@ -31,18 +31,26 @@ impl OutputSteps {
     }
 }
 
-/// Refuses a `guards.max_overlap_fraction` outside (0, 1].
+/// Refuses a `guards.max_overlap_fraction` outside (0, 1] and a
+/// `guards.max_initial_overlap_fraction` outside [0, max_overlap_fraction].
 pub(super) fn check_guards(g: &GuardSection) -> Result<()> {
     let f = g.max_overlap_fraction;
-    if f > 0.0 && f <= 1.0 {
-        Ok(())
-    } else {
-        Err(SandfishError::invalid(
+    if !(f > 0.0 && f <= 1.0) {
+        return Err(SandfishError::invalid(
             "guards.max_overlap_fraction",
             f,
             "in (0, 1]",
-        ))
+        ));
     }
+    let f0 = g.max_initial_overlap_fraction;
+    if !(f0 >= 0.0 && f0 <= f) {
+        return Err(SandfishError::invalid(
+            "guards.max_initial_overlap_fraction",
+            f0,
+            format!("in [0, guards.max_overlap_fraction = {f}]"),
+        ));
+    }
+    Ok(())
 }
 
 /// Refuses an output interval that is not finite and > 0 or exceeds the step limit at `dt`.

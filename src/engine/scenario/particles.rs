@@ -1,5 +1,6 @@
 //! `[[particles]]`: explicitly placed spheres, each inside the domain box, none
-//! interpenetrating another.
+//! interpenetrating another by more than `guards.max_initial_overlap_fraction` of the smaller
+//! radius (0 by default: they may only touch).
 
 use nalgebra::Vector3;
 
@@ -14,6 +15,7 @@ pub(super) fn explicit_spheres(
     entries: &[ParticleEntry],
     materials: &Materials,
     domain: &(Vector3<f64>, Vector3<f64>),
+    max_overlap_fraction: f64,
 ) -> Result<Vec<SphereSpec>> {
     let mut spheres = Vec::new();
     for (k, p) in entries.iter().enumerate() {
@@ -40,13 +42,13 @@ pub(super) fn explicit_spheres(
         s.fixed = p.fixed;
         spheres.push(s);
     }
-    check_no_overlaps(&spheres)?;
+    check_overlaps(&spheres, max_overlap_fraction)?;
     Ok(spheres)
 }
 
-/// Refuses explicit spheres that interpenetrate (sorted sweep along x: O(n log n) for sparse
-/// sets).
-fn check_no_overlaps(spheres: &[SphereSpec]) -> Result<()> {
+/// Refuses explicit spheres that overlap by more than `max_fraction` of the smaller radius
+/// (sorted sweep along x: O(n log n) for sparse sets).
+fn check_overlaps(spheres: &[SphereSpec], max_fraction: f64) -> Result<()> {
     let mut order: Vec<usize> = (0..spheres.len()).collect();
     order.sort_by(|&a, &b| {
         (spheres[a].position.x - spheres[a].radius_m)
@@ -61,12 +63,15 @@ fn check_no_overlaps(spheres: &[SphereSpec]) -> Result<()> {
                 break;
             }
             let gap = (sa.position - sb.position).norm() - sa.radius_m - sb.radius_m;
-            if gap < 0.0 {
+            if -gap > max_fraction * sa.radius_m.min(sb.radius_m) {
                 let (i, j) = (a.min(b), a.max(b));
                 return Err(SandfishError::invalid(
                     format!("particles[{j}].position_m"),
                     format!("overlap {:.3e} m with particles[{i}]", -gap),
-                    "explicit particles that do not interpenetrate",
+                    format!(
+                        "an overlap of at most guards.max_initial_overlap_fraction = \
+                         {max_fraction} of the smaller radius"
+                    ),
                 ));
             }
         }

@@ -7,6 +7,8 @@
 use crate::engine::contact::JkrFrictionLoad;
 use crate::engine::contact::rolling::RollingResistance;
 use crate::engine::contact::twisting::TwistingResistance;
+use crate::engine::contact::{CohesionModel, InteractionPair};
+use crate::engine::material::Material;
 use crate::{Result, SandfishError};
 use serde::{Deserialize, Serialize};
 
@@ -68,7 +70,7 @@ impl ScenarioFile {
 }
 
 /// `[world]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorldSection {
     /// Gravitational acceleration (m/s²).
@@ -88,6 +90,18 @@ pub struct WorldSection {
     /// `none` (default) or `marshall` (docs/contact-models.md §Twisting resistance).
     #[serde(default)]
     pub twisting_resistance: TwistingResistance,
+    /// Largest particle radius the neighbour grid and interaction ranges are sized for (m);
+    /// absent: the largest initial particle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_radius_m: Option<f64>,
+    /// Verlet skin of the neighbour list (m); absent: 0.2 × the smallest radius.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skin_m: Option<f64>,
+    /// Whether the particles are re-ordered by grid cell at each neighbour rebuild (memory
+    /// locality; the order changes the last bits of sums, so it is part of the trajectory);
+    /// absent: true.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sort_by_cell: Option<bool>,
 }
 
 /// Integration scheme names.
@@ -360,6 +374,23 @@ pub enum GeometryEntry {
         #[serde(default)]
         placement: Placement,
     },
+    /// A triangle mesh given by its vertices and faces. Its coordinates are the body frame for
+    /// any motion: the placement stays the wall's transform (vertices at R b + T), as for a
+    /// deforming mesh.
+    Mesh {
+        /// Material name.
+        material: String,
+        /// Vertices (m).
+        vertices_m: Vec<Vec3>,
+        /// Faces: three vertex indices each, counter-clockwise seen from outside.
+        triangles: Vec<[u32; 3]>,
+        /// Placement.
+        #[serde(default)]
+        placement: Placement,
+        /// Prescribed motion.
+        #[serde(default)]
+        motion: Option<MotionEntry>,
+    },
     /// A triangle mesh from an STL file (ASCII or binary).
     Stl {
         /// Material name.
@@ -422,7 +453,14 @@ pub enum MotionEntry {
         wave_speed_m_s: f64,
         /// Forward speed of the body (m/s).
         advance_speed_m_s: f64,
+        /// Ramp-in time of the amplitude (s), default 0 (impulsive start).
+        #[serde(default, skip_serializing_if = "is_zero")]
+        ramp_s: f64,
     },
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// `[outflow]`: particles whose centre falls below `z_min_m` are removed and counted.
@@ -440,6 +478,11 @@ pub struct GuardSection {
     /// Largest overlap as a fraction of the smaller radius before the run stops (0, 1].
     #[serde(default = "default_overlap")]
     pub max_overlap_fraction: f64,
+    /// Largest overlap of two explicit `[[particles]]` at the start, as a fraction of the
+    /// smaller radius, in [0, max_overlap_fraction]; default 0 (they may only touch). A
+    /// settled bed carries the overlaps of its packing.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub max_initial_overlap_fraction: f64,
 }
 
 fn default_overlap() -> f64 {
@@ -450,6 +493,7 @@ impl Default for GuardSection {
     fn default() -> Self {
         GuardSection {
             max_overlap_fraction: default_overlap(),
+            max_initial_overlap_fraction: 0.0,
         }
     }
 }
@@ -467,4 +511,37 @@ pub struct OutputSection {
     /// Interval of `checkpoint.bin`.
     #[serde(default)]
     pub checkpoint_interval_s: Option<f64>,
+}
+
+impl MaterialEntry {
+    /// The `[[materials]]` entry of `material`, named `name`.
+    pub fn of(name: &str, material: &Material) -> MaterialEntry {
+        MaterialEntry {
+            name: name.to_string(),
+            shear_modulus_pa: material.shear_modulus_pa,
+            poisson_ratio: material.poisson_ratio,
+            density_kg_m3: material.density_kg_m3,
+        }
+    }
+}
+
+impl InteractionEntry {
+    /// The `[[interactions]]` entry of `pair` between the materials named `materials`.
+    pub fn of(materials: [&str; 2], pair: &InteractionPair) -> InteractionEntry {
+        InteractionEntry {
+            materials: materials.map(String::from),
+            restitution: pair.restitution,
+            static_friction: pair.static_friction,
+            rolling_friction: pair.rolling_friction,
+            surface_energy_j_m2: pair.surface_energy_j_m2,
+            cohesion: match pair.cohesion {
+                CohesionModel::None => CohesionName::None,
+                CohesionModel::JkrEdem => CohesionName::JkrEdem,
+                CohesionModel::JkrHysteretic => CohesionName::JkrHysteretic,
+            },
+            rolling_resistance: pair.rolling_resistance,
+            twisting_resistance: pair.twisting_resistance,
+            jkr_friction_load: pair.jkr_friction_load,
+        }
+    }
 }

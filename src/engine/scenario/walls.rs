@@ -97,6 +97,17 @@ fn wall(
             let mesh = named(NamedShape::Bin)?;
             mesh_wall(path, mesh, placement, &None, mat(material)?)
         }
+        GeometryEntry::Mesh {
+            material,
+            vertices_m,
+            triangles,
+            placement,
+            motion,
+        } => {
+            let vertices = vertices_m.iter().map(|&v| v3(v)).collect();
+            let mesh = TriangleMesh::new(path, vertices, triangles.clone())?;
+            placed_mesh_wall(path, mesh, placement, motion, mat(material)?)
+        }
         GeometryEntry::Stl {
             material,
             path: file,
@@ -215,6 +226,22 @@ fn mesh_wall(
     Ok(Wall::new(shape, material).with_motion(rigid))
 }
 
+/// A mesh wall of `material` whose coordinates stay its body frame for any motion, placed at
+/// x = R b + T by `placement`.
+fn placed_mesh_wall(
+    path: &str,
+    mesh: TriangleMesh,
+    placement: &Placement,
+    motion: &Option<MotionEntry>,
+    material: usize,
+) -> Result<Wall> {
+    let (rotation, translation) = placement_transform(path, placement)?;
+    let (rigid, deformation) = motions(path, motion, true)?;
+    let shape = WallShape::mesh_placed(mesh, deformation, rotation, translation)
+        .map_err(|e| at(path, e))?;
+    Ok(Wall::new(shape, material).with_motion(rigid))
+}
+
 /// Rotation R (about the origin, by `angle_deg` about `axis`, identity without) and translation
 /// T = `offset_m` of a placement.
 fn placement_transform(path: &str, p: &Placement) -> Result<(Rotation3<f64>, Vector3<f64>)> {
@@ -285,6 +312,7 @@ fn motions(path: &str, m: &Option<MotionEntry>, mesh: bool) -> Result<(WallMotio
             wavelength_m,
             wave_speed_m_s,
             advance_speed_m_s,
+            ramp_s,
         }) => {
             if !mesh {
                 return Err(SandfishError::invalid(
@@ -293,12 +321,19 @@ fn motions(path: &str, m: &Option<MotionEntry>, mesh: bool) -> Result<(WallMotio
                     "translation or rotation for a plane (travelling_wave deforms mesh shapes)",
                 ));
             }
+            if !(ramp_s.is_finite() && *ramp_s >= 0.0) {
+                return Err(SandfishError::invalid(
+                    format!("{mpath}.ramp_s"),
+                    ramp_s,
+                    "finite and >= 0 s",
+                ));
+            }
             let motion = Motion::TravellingWave(TravellingWave {
                 amplitude_m: *amplitude_m,
                 wavelength_m: *wavelength_m,
                 wave_speed_m_s: *wave_speed_m_s,
                 advance_speed_m_s: *advance_speed_m_s,
-                ramp_s: 0.0,
+                ramp_s: *ramp_s,
             });
             motion.validate().map_err(|e| at(path, e))?;
             (rest, motion)

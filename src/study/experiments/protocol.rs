@@ -7,13 +7,8 @@
 
 use std::path::Path;
 
-use crate::engine::contact::CohesionModel;
-use crate::engine::contact::InteractionPair;
-use crate::engine::material::Material;
 use crate::engine::scenario::Scenario;
-use crate::engine::scenario::schema::{
-    CohesionName, InteractionEntry, MaterialEntry, ScenarioFile,
-};
+use crate::engine::scenario::schema::ScenarioFile;
 use crate::engine::world::World;
 use crate::{Result, SandfishError};
 
@@ -58,42 +53,14 @@ pub fn steps_in(interval_s: f64, dt_s: f64) -> u64 {
     ((interval_s / dt_s).ceil() as u64).max(1)
 }
 
-/// The `[[materials]]` entry of `material`, named `name`.
-pub fn material_entry(name: &str, material: &Material) -> MaterialEntry {
-    MaterialEntry {
-        name: name.to_string(),
-        shear_modulus_pa: material.shear_modulus_pa,
-        poisson_ratio: material.poisson_ratio,
-        density_kg_m3: material.density_kg_m3,
-    }
-}
-
-/// The `[[interactions]]` entry of `pair` between the materials named `materials`.
-pub fn interaction_entry(materials: [&str; 2], pair: &InteractionPair) -> InteractionEntry {
-    InteractionEntry {
-        materials: materials.map(String::from),
-        restitution: pair.restitution,
-        static_friction: pair.static_friction,
-        rolling_friction: pair.rolling_friction,
-        surface_energy_j_m2: pair.surface_energy_j_m2,
-        cohesion: match pair.cohesion {
-            CohesionModel::None => CohesionName::None,
-            CohesionModel::JkrEdem => CohesionName::JkrEdem,
-            CohesionModel::JkrHysteretic => CohesionName::JkrHysteretic,
-        },
-        rolling_resistance: pair.rolling_resistance,
-        twisting_resistance: pair.twisting_resistance,
-        jkr_friction_load: pair.jkr_friction_load,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::contact::PairFields;
+    use crate::engine::contact::{InteractionPair, PairFields};
+    use crate::engine::material::Material;
     use crate::engine::scenario::schema::{
-        GeometryEntry, GuardSection, OutputSection, ParticleEntry, RunSection, TimeStepSection,
-        WorldSection,
+        GeometryEntry, GuardSection, InteractionEntry, MaterialEntry, OutputSection, ParticleEntry,
+        RunSection, TimeStepSection, WorldSection,
     };
 
     /// Every f64 of a composed file comes back with its bits: a signed zero, a sum that is not
@@ -116,9 +83,7 @@ mod tests {
                 gravity_m_s2: [0.0, 0.0, -9.81],
                 domain_min_m: [-1.0; 3],
                 domain_max_m: [1.0; 3],
-                integrator: Default::default(),
-                rolling_resistance: Default::default(),
-                twisting_resistance: Default::default(),
+                ..WorldSection::default()
             },
             time_step: TimeStepSection {
                 seconds: Some(1e-6),
@@ -129,8 +94,8 @@ mod tests {
                 duration_s: None,
                 steps: Some(1),
             },
-            materials: vec![material_entry("steel", &steel)],
-            interactions: vec![interaction_entry(["steel", "steel"], &pair)],
+            materials: vec![MaterialEntry::of("steel", &steel)],
+            interactions: vec![InteractionEntry::of(["steel", "steel"], &pair)],
             particles: vec![ParticleEntry {
                 material: "steel".into(),
                 radius_m: 0.01,

@@ -82,12 +82,7 @@ pub struct ReposeOutcome {
 pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     let preset = &run.preset;
     let apparatus = repose_scenario(run)?;
-    // The scenario file has no key for the JKR friction load; the builder takes it.
-    let mut world = apparatus
-        .scenario
-        .world_builder()
-        .jkr_friction_load(preset.jkr_friction_load)
-        .build()?;
+    let mut world = apparatus.scenario.build_world()?;
     let dt = world.time_step();
     let clock = Instant::now();
     let check_steps = steps_in(preset.check_interval_s, dt);

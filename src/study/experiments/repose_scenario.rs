@@ -16,13 +16,14 @@ use crate::engine::contact::InteractionPair;
 use crate::engine::material::Material;
 use crate::engine::scenario::Scenario;
 use crate::engine::scenario::schema::{
-    FactoryEntry, GeometryEntry, GuardSection, OutputSection, RegionEntry, RunSection,
-    ScenarioFile, SizeDistributionEntry, TimeStepSection, Vec3, WorldSection,
+    FactoryEntry, GeometryEntry, GuardSection, InteractionEntry, MaterialEntry, OutputSection,
+    RegionEntry, RunSection, ScenarioFile, SizeDistributionEntry, TimeStepSection, Vec3,
+    WorldSection,
 };
 use crate::engine::timestep::{rayleigh_time_step, stable_time_step};
 use crate::{Result, SandfishError};
 
-use super::protocol::{interaction_entry, material_entry, scenario_of};
+use super::protocol::scenario_of;
 use super::repose_params::{GRAVITY_M_S2, ReposeRun, TimeStepRule, steel_65mn};
 
 /// The scenario of a run and what its protocol needs to know of it.
@@ -196,9 +197,9 @@ fn scenario_file(
             gravity_m_s2: [0.0, 0.0, -GRAVITY_M_S2],
             domain_min_m: [-half, -half, -2.0 * r_max_m],
             domain_max_m: [half, half, p.fill_height_m + 2.0 * r_max_m],
-            integrator: Default::default(),
             rolling_resistance: p.rolling_resistance,
             twisting_resistance: p.twisting_resistance,
+            ..WorldSection::default()
         },
         time_step: TimeStepSection {
             seconds: Some(dt_s),
@@ -210,13 +211,17 @@ fn scenario_file(
             steps: Some(1),
         },
         materials: vec![
-            material_entry("soil", materials[0]),
-            material_entry("steel", materials[1]),
+            MaterialEntry::of("soil", materials[0]),
+            MaterialEntry::of("steel", materials[1]),
         ],
-        interactions: vec![
-            interaction_entry(["soil", "soil"], pairs[0]),
-            interaction_entry(["soil", "steel"], pairs[1]),
-        ],
+        interactions: [["soil", "soil"], ["soil", "steel"]]
+            .into_iter()
+            .zip(pairs)
+            .map(|(names, pair)| InteractionEntry {
+                jkr_friction_load: Some(p.jkr_friction_load),
+                ..InteractionEntry::of(names, pair)
+            })
+            .collect(),
         particles: Vec::new(),
         factories: vec![fill_factory(run, grains)],
         geometry,

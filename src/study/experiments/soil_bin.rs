@@ -21,8 +21,7 @@ use crate::engine::factory::SizeDistribution;
 use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
 use crate::engine::timestep::rayleigh_time_step;
-use crate::engine::walls::{Wall, WallShape};
-use crate::engine::world::{World, WorldBuilder};
+use crate::engine::world::World;
 use crate::{Result, SandfishError};
 
 /// Table 9 surface energy (J/m²) before coarse graining.
@@ -166,41 +165,6 @@ pub fn bin_planes(length_m: f64, width_m: f64) -> [(Vector3<f64>, Vector3<f64>);
         (Vector3::zeros(), Vector3::y()),
         (Vector3::new(0.0, width_m, 0.0), -Vector3::y()),
     ]
-}
-
-/// The five analytic steel planes of an open bin L × W (floor z = 0).
-pub fn bin_walls(length_m: f64, width_m: f64, steel: usize) -> Result<Vec<Wall>> {
-    bin_planes(length_m, width_m)
-        .iter()
-        .map(|(p, n)| Ok(Wall::new(WallShape::plane(*p, *n)?, steel)))
-        .collect()
-}
-
-/// A world builder with the bin's materials, pairs, gravity, time step and walls (no particles).
-pub fn bin_world_builder(
-    model: &SoilModel,
-    length_m: f64,
-    width_m: f64,
-    top_m: f64,
-) -> Result<WorldBuilder> {
-    let mut b = WorldBuilder::new();
-    let soil = b.add_material(model.soil);
-    let steel = b.add_material(model.steel);
-    b.set_interaction(soil, soil, model.soil_soil);
-    b.set_interaction(soil, steel, model.soil_steel);
-    b.set_interaction(steel, steel, model.soil_steel);
-    b.gravity(Vector3::new(0.0, 0.0, -GRAVITY_M_S2))
-        .time_step(model.time_step_s)
-        .max_impact_velocity(MAX_IMPACT_SPEED_M_S)
-        .max_radius(0.5 * model.distribution.max_diameter_m())
-        .domain(
-            Vector3::new(0.0, 0.0, 0.0),
-            Vector3::new(length_m, width_m, top_m),
-        );
-    for w in bin_walls(length_m, width_m, steel)? {
-        b.add_wall(w);
-    }
-    Ok(b)
 }
 
 /// The world's particles in stable-id order, with the measured bed surface.

@@ -1,4 +1,5 @@
-//! Pouring and settling the soil bin. The bin being poured is an engine scenario: soil and steel, the Table 9 pairs (soil–soil,
+//! Pouring and settling the soil bin. The bin being poured is an engine scenario: soil and
+//! steel, the Table 9 pairs (soil–soil,
 //! soil–steel, steel–steel), the factory's random fill of the box 1.5 × the nominal bed height,
 //! the bin's five steel planes, gravity, the time step of the coarse-grained soil and the pour's
 //! overlap guard. The order is the order of the world: materials soil then steel, walls the
@@ -10,11 +11,12 @@ use nalgebra::Vector3;
 use crate::Result;
 use crate::engine::scenario::Scenario;
 use crate::engine::scenario::schema::{
-    FactoryEntry, GeometryEntry, GuardSection, OutputSection, RegionEntry, RunSection,
-    ScenarioFile, SizeDistributionEntry, TimeStepSection, Vec3, WorldSection,
+    FactoryEntry, GeometryEntry, GuardSection, InteractionEntry, MaterialEntry, OutputSection,
+    RegionEntry, RunSection, ScenarioFile, SizeDistributionEntry, TimeStepSection, Vec3,
+    WorldSection,
 };
 
-use super::protocol::{Check, interaction_entry, material_entry, run_phase, scenario_of};
+use super::protocol::{Check, run_phase, scenario_of};
 use super::soil_bin::{
     FILL_PACKING_FRACTION, GRAVITY_M_S2, MAX_IMPACT_SPEED_M_S, POUR_MAX_OVERLAP_FRACTION,
     SettledBed, SoilBinSpec, SoilModel, bed_from_world, bin_planes,
@@ -25,16 +27,16 @@ use super::soil_bin::{
 /// Table 9 beds stop at φ_bulk ≈ 0.44.
 pub const FILL_HEIGHT_FACTOR: f64 = 1.5;
 
-fn arr(v: Vector3<f64>) -> Vec3 {
+/// A vector as a scenario file writes it.
+pub fn arr(v: Vector3<f64>) -> Vec3 {
     [v.x, v.y, v.z]
 }
 
-fn scenario_file(spec: &SoilBinSpec, model: &SoilModel) -> Result<ScenarioFile> {
-    let fill_height = spec.bed_height_m * FILL_HEIGHT_FACTOR;
-    let (diameter_m, mass_fraction) = crate::study::theory::soil::dem_size_distribution()?
-        .into_iter()
-        .unzip();
-    let walls = bin_planes(spec.length_m, spec.width_m).map(|(p, n)| GeometryEntry::Plane {
+/// The scenario file of the empty bin of size `[L, W, H]` (m, domain from the origin): soil and
+/// steel, the Table 9 pairs, gravity, the soil's time step, the grid sized for the largest grain
+/// of the distribution, and the five steel planes. It has no particles and runs one step.
+pub fn bin_file(model: &SoilModel, size_m: [f64; 3]) -> ScenarioFile {
+    let walls = bin_planes(size_m[0], size_m[1]).map(|(p, n)| GeometryEntry::Plane {
         material: "steel".into(),
         point_m: arr(p),
         normal: arr(n),
@@ -42,62 +44,72 @@ fn scenario_file(spec: &SoilBinSpec, model: &SoilModel) -> Result<ScenarioFile> 
         u_axis: None,
         motion: None,
     });
-    Ok(ScenarioFile {
+    ScenarioFile {
         name: "soil_bin".into(),
         description: String::new(),
         world: WorldSection {
             gravity_m_s2: [0.0, 0.0, -GRAVITY_M_S2],
             domain_min_m: [0.0; 3],
-            domain_max_m: [spec.length_m, spec.width_m, fill_height],
-            integrator: Default::default(),
-            rolling_resistance: Default::default(),
-            twisting_resistance: Default::default(),
+            domain_max_m: size_m,
+            max_radius_m: Some(0.5 * model.distribution.max_diameter_m()),
+            ..WorldSection::default()
         },
         time_step: TimeStepSection {
             seconds: Some(model.time_step_s),
             rayleigh_fraction: None,
             max_impact_velocity_m_s: Some(MAX_IMPACT_SPEED_M_S),
         },
-        // The settle phase decides how long the world runs.
+        // The protocol's phases decide how long the world runs.
         run: RunSection {
             duration_s: None,
             steps: Some(1),
         },
         materials: vec![
-            material_entry("soil", &model.soil),
-            material_entry("steel", &model.steel),
+            MaterialEntry::of("soil", &model.soil),
+            MaterialEntry::of("steel", &model.steel),
         ],
         interactions: vec![
-            interaction_entry(["soil", "soil"], &model.soil_soil),
-            interaction_entry(["soil", "steel"], &model.soil_steel),
-            interaction_entry(["steel", "steel"], &model.soil_steel),
+            InteractionEntry::of(["soil", "soil"], &model.soil_soil),
+            InteractionEntry::of(["soil", "steel"], &model.soil_steel),
+            InteractionEntry::of(["steel", "steel"], &model.soil_steel),
         ],
         particles: Vec::new(),
-        factories: vec![FactoryEntry {
-            material: "soil".into(),
-            seed: spec.seed,
-            region: RegionEntry::Box {
-                min_m: [0.0; 3],
-                max_m: [spec.length_m, spec.width_m, fill_height],
-            },
-            size_distribution: SizeDistributionEntry::Classes {
-                diameter_m,
-                mass_fraction,
-                scale: spec.coarse_grain_k,
-            },
-            count: None,
-            mass_kg: None,
-            packing_fraction: Some(FILL_PACKING_FRACTION),
-            velocity_m_s: [0.0; 3],
-            max_attempts_per_particle: Some(10_000),
-        }],
+        factories: Vec::new(),
         geometry: walls.into(),
         outflow: None,
-        guards: GuardSection {
-            max_overlap_fraction: POUR_MAX_OVERLAP_FRACTION,
-        },
+        guards: GuardSection::default(),
         output: OutputSection::default(),
-    })
+    }
+}
+
+/// The bin of `spec` being poured: the empty bin 1.5 × the nominal bed height tall, and the
+/// factory's random fill of all of it at the fill packing, under the pour's overlap guard.
+fn scenario_file(spec: &SoilBinSpec, model: &SoilModel) -> Result<ScenarioFile> {
+    let fill_height = spec.bed_height_m * FILL_HEIGHT_FACTOR;
+    let (diameter_m, mass_fraction) = crate::study::theory::soil::dem_size_distribution()?
+        .into_iter()
+        .unzip();
+    let mut file = bin_file(model, [spec.length_m, spec.width_m, fill_height]);
+    file.factories = vec![FactoryEntry {
+        material: "soil".into(),
+        seed: spec.seed,
+        region: RegionEntry::Box {
+            min_m: [0.0; 3],
+            max_m: [spec.length_m, spec.width_m, fill_height],
+        },
+        size_distribution: SizeDistributionEntry::Classes {
+            diameter_m,
+            mass_fraction,
+            scale: spec.coarse_grain_k,
+        },
+        count: None,
+        mass_kg: None,
+        packing_fraction: Some(FILL_PACKING_FRACTION),
+        velocity_m_s: [0.0; 3],
+        max_attempts_per_particle: Some(10_000),
+    }];
+    file.guards.max_overlap_fraction = POUR_MAX_OVERLAP_FRACTION;
+    Ok(file)
 }
 
 /// The scenario of the bin of `spec` with the materials, pairs and step of `model`
@@ -110,11 +122,7 @@ pub fn bin_scenario(spec: &SoilBinSpec, model: &SoilModel) -> Result<Scenario> {
 /// every 0.01 s of simulated time.
 pub fn settle_bed(spec: &SoilBinSpec, progress: &mut dyn FnMut(f64, f64)) -> Result<SettledBed> {
     let model = spec.soil_model()?;
-    // The scenario file has no key for the largest radius the grid is sized for.
-    let mut world = bin_scenario(spec, &model)?
-        .world_builder()
-        .max_radius(0.5 * model.distribution.max_diameter_m())
-        .build()?;
+    let mut world = bin_scenario(spec, &model)?.build_world()?;
     let check_steps = (0.01 / model.time_step_s).round().max(1.0) as u64;
     let ke = run_phase(&mut world, check_steps, |w| {
         let ke = bulk_ke_per_mass(w.particles());

@@ -6,14 +6,19 @@
 //! every step.
 
 use nalgebra::{Rotation3, Vector3};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use super::soil_bin::{SettledBed, SoilModel, bin_world_builder};
+use super::soil_bin::{SettledBed, SoilModel};
+use super::soil_bin_pour::{arr, bin_file};
 use crate::engine::geometry::TriangleMesh;
 use crate::engine::geometry::mesh_wall::MeshWall;
 use crate::engine::geometry::motion::Motion;
 use crate::engine::record::vtk::{DataArray, particles_vtk, triangle_mesh_vtk, write_vtk};
-use crate::engine::walls::{Wall, WallMotion, WallShape};
+use crate::engine::scenario::Scenario;
+use crate::engine::scenario::schema::{
+    GeometryEntry, GuardSection, MotionEntry, ParticleEntry, Placement,
+};
+use crate::engine::walls::WallShape;
 use crate::engine::world::World;
 use crate::{Result, SandfishError};
 
@@ -141,35 +146,73 @@ fn grains_kept(bed: &SettledBed, mesh_wall: &MeshWall) -> Vec<bool> {
     keep
 }
 
-/// The world of a tool run: the bin, the kept grains of `bed` in bed order, and the tool wall
-/// (its index is returned) moving at the spec's velocity.
-fn tool_world(
+/// The scenario of a tool run: the bin's soil, steel, pairs, step and five planes
+/// ([`bin_file`]), the kept grains of `bed` in bed order as explicit particles (with the
+/// overlaps of their packing), and the tool mesh in its tool frame, placed at the spec's start
+/// and moving at its velocity or by its deformation. The tool is the last wall.
+fn tool_scenario(
     bed: &SettledBed,
     model: &SoilModel,
     spec: &ToolRunSpec,
-    mesh_wall: MeshWall,
+    tool: &TriangleMesh,
     keep: &[bool],
-) -> Result<(World, usize)> {
-    let hi = mesh_wall.mesh().bounding_box().1;
-    let top = bed.surface_z_m.max(hi.z) + 0.02;
-    let mut b = bin_world_builder(model, bed.length_m, bed.width_m, top)?;
-    b.max_overlap_fraction(spec.max_overlap_fraction);
-    for (s, _) in bed
-        .sphere_specs(0)
-        .into_iter()
-        .zip(keep)
-        .filter(|(_, k)| **k)
-    {
-        b.add_sphere(s);
-    }
-    let tool_wall = b.add_wall(
-        Wall::new(WallShape::Mesh(Box::new(mesh_wall)), 1).with_motion(WallMotion {
-            velocity: spec.velocity_m_s,
-            angular_velocity: Vector3::zeros(),
-            pivot: spec.start_offset_m,
-        }),
-    );
-    Ok((b.build()?, tool_wall))
+    top_m: f64,
+) -> Result<Scenario> {
+    let mut file = bin_file(model, [bed.length_m, bed.width_m, top_m]);
+    file.name = "tool_run".into();
+    file.run.steps = Some((spec.duration_s / model.time_step_s).round().max(1.0) as u64);
+    file.guards = GuardSection {
+        max_overlap_fraction: spec.max_overlap_fraction,
+        max_initial_overlap_fraction: spec.max_overlap_fraction,
+    };
+    file.particles = (0..bed.positions.len())
+        .filter(|&i| keep[i])
+        .map(|i| ParticleEntry {
+            material: "soil".into(),
+            radius_m: bed.radii_m[i],
+            position_m: arr(bed.positions[i]),
+            velocity_m_s: arr(bed.velocities[i]),
+            angular_velocity_rad_s: arr(bed.angular_velocities[i]),
+            fixed: false,
+        })
+        .collect();
+    file.geometry.push(GeometryEntry::Mesh {
+        material: "steel".into(),
+        vertices_m: tool.vertices().iter().map(|&v| arr(v)).collect(),
+        triangles: tool.triangles().to_vec(),
+        placement: Placement {
+            offset_m: arr(spec.start_offset_m),
+            ..Placement::default()
+        },
+        motion: Some(tool_motion(spec)?),
+    });
+    Scenario::new(file, Path::new("."), "tool run scenario")
+}
+
+/// The tool's motion: its travelling wave, or for a rigid tool a translation at the spec's
+/// velocity with the torque taken about its start position.
+fn tool_motion(spec: &ToolRunSpec) -> Result<MotionEntry> {
+    Ok(match spec.deformation {
+        Motion::TravellingWave(w) => MotionEntry::TravellingWave {
+            amplitude_m: w.amplitude_m,
+            wavelength_m: w.wavelength_m,
+            wave_speed_m_s: w.wave_speed_m_s,
+            advance_speed_m_s: w.advance_speed_m_s,
+            ramp_s: w.ramp_s,
+        },
+        Motion::Fixed => MotionEntry::Rotation {
+            angular_velocity_rad_s: [0.0; 3],
+            pivot_m: arr(spec.start_offset_m),
+            velocity_m_s: arr(spec.velocity_m_s),
+        },
+        other => {
+            return Err(SandfishError::invalid(
+                "tool_run.deformation",
+                format!("{other:?}"),
+                "none (a rigid tool) or a travelling wave",
+            ));
+        }
+    })
 }
 
 /// Records the force on the tool after step `step` (at time `t`) and, inside the window every
@@ -215,7 +258,9 @@ pub fn run_tool(
     let mesh_wall = start_wall(tool, spec)?;
     let start_mesh = mesh_wall.mesh().clone();
     let keep = grains_kept(bed, &mesh_wall);
-    let (mut world, tool_wall) = tool_world(bed, model, spec, mesh_wall, &keep)?;
+    let top = bed.surface_z_m.max(mesh_wall.mesh().bounding_box().1.z) + 0.02;
+    let mut world = tool_scenario(bed, model, spec, tool, &keep, top)?.build_world()?;
+    let tool_wall = world.walls().len() - 1;
     let dt = world.time_step();
     let steps = (spec.duration_s / dt).round() as u64;
     let report_every = (steps / 100).max(1);
