@@ -3,6 +3,7 @@
 
 use clap::Args;
 use sandfish::Result;
+use sandfish::study::experiments::finished_runs::FinishedRuns;
 use sandfish::study::experiments::presets::ToolPreset;
 use sandfish::study::report::tools_section::{full_options, render, run_with_progress};
 use sandfish::study::report::write_report;
@@ -58,6 +59,7 @@ pub fn run(args: ToolsArgs) -> Result<()> {
         opts.swing_seeds.clear();
     }
     opts.vtk = args.vtk_dir.map(|d| (d, args.vtk_interval));
+    opts.finished = Some(FinishedRuns::in_folder(&args.out));
     let started = std::time::Instant::now();
     let study = run_with_progress(&opts)?;
     let section = render(&study)?;

@@ -10,6 +10,7 @@
 
 pub mod experiment_files;
 pub mod file_checks;
+pub mod finished_runs;
 pub mod presets;
 pub mod protocol;
 pub mod repose;

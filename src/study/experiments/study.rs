@@ -2,6 +2,7 @@
 //! checked bit-identical), the wedge sweep, the serrated wedges, the larger-bin check and the
 //! swinging body, with the seed statistics (`docs/tools-in-soil.md`).
 
+use super::finished_runs::FinishedRuns;
 use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilBinSpec, SoilModel};
 use super::soil_bin_pour::settle_bed;
@@ -32,6 +33,9 @@ pub struct StudyOptions {
     pub swing_seeds: Vec<u64>,
     /// VTK snapshots of the 40° wedge, first seed, and of the swing, into this folder.
     pub vtk: Option<(PathBuf, f64)>,
+    /// Where finished beds and runs are kept, so that a study started again recomputes only
+    /// what it had not finished.
+    pub finished: Option<FinishedRuns>,
 }
 
 /// Statistics of one tool across seeds.
@@ -147,7 +151,23 @@ struct Beds {
     reload_identical: bool,
 }
 
-fn settle_beds(preset: &ToolPreset, progress: &mut dyn FnMut(&str, f64)) -> Result<Beds> {
+/// The settled bed of `spec`, from `finished` if it holds it.
+fn settled(
+    finished: Option<&FinishedRuns>,
+    spec: &SoilBinSpec,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<SettledBed> {
+    match finished {
+        Some(store) => store.bed(spec, || settle_bed(spec, progress)),
+        None => settle_bed(spec, progress),
+    }
+}
+
+fn settle_beds(
+    preset: &ToolPreset,
+    finished: Option<&FinishedRuns>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Beds> {
     let mut out = Beds {
         beds: Vec::new(),
         files: Vec::new(),
@@ -155,7 +175,7 @@ fn settle_beds(preset: &ToolPreset, progress: &mut dyn FnMut(&str, f64)) -> Resu
     };
     for &seed in &preset.seeds {
         let stage = format!("settle bed, seed {seed}");
-        let bed = settle_bed(&preset.bin_for_seed(seed), &mut |t, tmax| {
+        let bed = settled(finished, &preset.bin_for_seed(seed), &mut |t, tmax| {
             progress(&stage, t / tmax)
         })?;
         let text = bed.to_text();
@@ -201,6 +221,7 @@ fn run_tool_over_seeds(
         let outputs = WedgeOutputs {
             pressure: first.pressure && k == 0,
             vtk,
+            finished: opts.finished.clone(),
         };
         let mut report = |t: f64, tmax: f64| progress(&stage, t / tmax);
         match run_wedge(&opts.preset, bed, model, tool, *seed, outputs, &mut report) {
@@ -260,6 +281,7 @@ fn factorial_effects(
 fn larger_bin_run(
     preset: &ToolPreset,
     model: &SoilModel,
+    finished: Option<&FinishedRuns>,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<std::result::Result<(WedgeRun, SettledBed), String>> {
     let f = preset.larger_bin_factor;
@@ -269,7 +291,7 @@ fn larger_bin_run(
         width_m: spec.width_m * f,
         ..spec
     };
-    let bed = settle_bed(&spec, &mut |t, tmax| {
+    let bed = settled(finished, &spec, &mut |t, tmax| {
         progress("settle larger bin", t / tmax)
     })?;
     let tool = smooth_wedge(40.0, preset.tool_scale)?;
@@ -279,7 +301,10 @@ fn larger_bin_run(
         model,
         &tool,
         preset.seeds[0],
-        WedgeOutputs::default(),
+        WedgeOutputs {
+            finished: finished.cloned(),
+            ..WedgeOutputs::default()
+        },
         &mut |t, tmax| progress("wedge 40° larger bin", t / tmax),
     ) {
         Ok(run) => Ok(Ok((run, bed))),
@@ -293,7 +318,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
     check_options(opts)?;
     let preset = &opts.preset;
     let model = preset.bin.soil_model()?;
-    let beds = settle_beds(preset, progress)?;
+    let beds = settle_beds(preset, opts.finished.as_ref(), progress)?;
     let mut sweep_runs = Vec::new();
     for &alpha in &opts.angles_deg {
         let tool = smooth_wedge(alpha, preset.tool_scale)?;
@@ -332,7 +357,12 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
         .map(|(letter, _, (runs, failed))| summarise(&letter.to_string(), runs, failed, &reference))
         .collect::<Result<Vec<_>>>()?;
     let larger_bin = match opts.larger_bin {
-        true => Some(larger_bin_run(preset, &model, progress)?),
+        true => Some(larger_bin_run(
+            preset,
+            &model,
+            opts.finished.as_ref(),
+            progress,
+        )?),
         false => None,
     };
     let swing = match opts.swing_seeds.is_empty() {
@@ -342,6 +372,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                 preset,
                 seeds: &opts.swing_seeds,
                 vtk: opts.vtk.as_ref(),
+                finished: opts.finished.as_ref(),
             },
             progress,
         )?),

@@ -5,6 +5,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::finished_runs::FinishedRuns;
 use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilModel};
 use super::tool_run::{ToolRunRecord, ToolRunSpec, VtkOutput, run_tool};
@@ -201,7 +202,7 @@ fn swing_spec(
     bed: &SettledBed,
     body_length_m: f64,
     wave: TravellingWave,
-    vtk: Option<VtkOutput>,
+    outputs: (Option<VtkOutput>, Option<FinishedRuns>),
 ) -> ToolRunSpec {
     ToolRunSpec {
         start_offset_m: Vector3::new(
@@ -218,7 +219,8 @@ fn swing_spec(
         window_s: (0.0, preset.swing_duration_s),
         triangle_every: 4,
         keep_triangle_rows: true,
-        vtk,
+        vtk: outputs.0,
+        finished: outputs.1,
     }
 }
 
@@ -285,7 +287,7 @@ pub fn run_swing(
     preset: &ToolPreset,
     bed: &SettledBed,
     model: &SoilModel,
-    vtk: Option<VtkOutput>,
+    outputs: (Option<VtkOutput>, Option<FinishedRuns>),
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<SwingResult> {
     let params = body_params(preset);
@@ -298,7 +300,7 @@ pub fn run_swing(
         ramp_s: preset.swing_ramp_s,
     };
     let f0 = preset.wave_speed_m_s / params.wavelength_m;
-    let spec = swing_spec(preset, bed, params.body_length_m, wave, vtk);
+    let spec = swing_spec(preset, bed, params.body_length_m, wave, outputs);
     let rec = run_tool(bed, model, &body, &spec, progress)?;
     let flanks = front_flanks(&body, params.wavelength_m);
     let (samples, contact_fraction) = flank_samples(&rec, &body, &flanks);

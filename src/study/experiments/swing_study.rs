@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::finished_runs::FinishedRuns;
 use super::soil_bin::{SettledBed, SoilBinSpec};
 use super::soil_bin_pour::settle_bed;
 use super::swing::{SwingEnsemble, SwingResult, run_swing, seed_mean};
@@ -32,6 +33,7 @@ pub struct SwingSeeds<'a> {
     pub preset: &'a ToolPreset,
     pub seeds: &'a [u64],
     pub vtk: Option<&'a (PathBuf, f64)>,
+    pub finished: Option<&'a FinishedRuns>,
 }
 
 /// The swing at packing seed `seed` (the `index`-th of the swing seeds: the first writes the
@@ -48,7 +50,10 @@ fn swing_at_seed(
         ..preset.swing_bin.clone()
     };
     let swing_model = spec.soil_model()?;
-    let bed = settle_bed(&spec, &mut |_, _| {})?;
+    let bed = match opts.finished {
+        Some(store) => store.bed(&spec, || settle_bed(&spec, &mut |_, _| {}))?,
+        None => settle_bed(&spec, &mut |_, _| {})?,
+    };
     let vtk = opts
         .vtk
         .filter(|_| index == 0)
@@ -60,7 +65,8 @@ fn swing_at_seed(
     let mut publish = |t: f64, tmax: f64| {
         fraction.store((t / tmax).to_bits(), Ordering::Relaxed);
     };
-    let outcome = match run_swing(preset, &bed, &swing_model, vtk, &mut publish) {
+    let outputs = (vtk, opts.finished.cloned());
+    let outcome = match run_swing(preset, &bed, &swing_model, outputs, &mut publish) {
         Ok(run) => Ok((seed, Ok((run, bed)))),
         // Where the body was in this bed: the guard names the pinched pair's centres, this
         // says how deep they are.

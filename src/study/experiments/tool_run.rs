@@ -8,6 +8,7 @@
 use nalgebra::{Rotation3, Vector3};
 use std::path::{Path, PathBuf};
 
+use super::finished_runs::FinishedRuns;
 use super::soil_bin::{SettledBed, SoilModel};
 use super::soil_bin_pour::{arr, bin_file};
 use crate::engine::geometry::TriangleMesh;
@@ -43,6 +44,8 @@ pub struct ToolRunSpec {
     pub keep_triangle_rows: bool,
     /// Write VTK snapshots (particles, tool mesh with pressure) every `interval_s` into `dir`.
     pub vtk: Option<VtkOutput>,
+    /// Keep the finished run here, and read it back instead of running it again.
+    pub finished: Option<FinishedRuns>,
 }
 
 /// VTK snapshot output of a run.
@@ -258,8 +261,34 @@ pub fn run_tool(
     let mesh_wall = start_wall(tool, spec)?;
     let start_mesh = mesh_wall.mesh().clone();
     let keep = grains_kept(bed, &mesh_wall);
-    let top = bed.surface_z_m.max(mesh_wall.mesh().bounding_box().1.z) + 0.02;
-    let mut world = tool_scenario(bed, model, spec, tool, &keep, top)?.build_world()?;
+    let top = bed.surface_z_m.max(start_mesh.bounding_box().1.z) + 0.02;
+    let scenario = tool_scenario(bed, model, spec, tool, &keep, top)?;
+    let removed_grains = keep.iter().filter(|k| !**k).count();
+    let mut run = || {
+        record_run(
+            &scenario,
+            spec,
+            start_mesh.clone(),
+            removed_grains,
+            progress,
+        )
+    };
+    match &spec.finished {
+        Some(store) => store.tool_run(scenario.hash(), spec, &start_mesh, run),
+        None => run(),
+    }
+}
+
+/// Steps the tool run's world to the end of the spec's duration, recording the force on the
+/// tool (the last wall) every step.
+fn record_run(
+    scenario: &Scenario,
+    spec: &ToolRunSpec,
+    start_mesh: TriangleMesh,
+    removed_grains: usize,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<ToolRunRecord> {
+    let mut world = scenario.build_world()?;
     let tool_wall = world.walls().len() - 1;
     let dt = world.time_step();
     let steps = (spec.duration_s / dt).round() as u64;
@@ -276,8 +305,8 @@ pub fn run_tool(
         triangle_forces: Vec::new(),
         triangle_times_s: Vec::new(),
         start_mesh,
-        removed_grains: keep.iter().filter(|k| !**k).count(),
-        grains: keep.iter().filter(|k| **k).count(),
+        removed_grains,
+        grains: world.particles().len(),
         steps,
         time_step_s: dt,
     };

@@ -5,6 +5,7 @@
 
 use nalgebra::Vector3;
 
+use super::finished_runs::FinishedRuns;
 use super::presets::ToolPreset;
 use super::soil_bin::{SettledBed, SoilModel};
 use super::tool_run::{ToolRunRecord, ToolRunSpec, VtkOutput, run_tool};
@@ -106,6 +107,8 @@ pub struct WedgeOutputs {
     pub pressure: bool,
     /// VTK snapshots.
     pub vtk: Option<VtkOutput>,
+    /// Where finished runs are kept and read back.
+    pub finished: Option<FinishedRuns>,
 }
 
 /// Run `tool` through `bed` (packing seed `seed`) at the preset's speed.
@@ -118,7 +121,11 @@ pub fn run_wedge(
     outputs: WedgeOutputs,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<WedgeRun> {
-    let WedgeOutputs { pressure, vtk } = outputs;
+    let WedgeOutputs {
+        pressure,
+        vtk,
+        finished,
+    } = outputs;
     let spec = ToolRunSpec {
         start_offset_m: wedge_start(preset, bed, tool),
         velocity_m_s: Vector3::new(preset.speed_m_s, 0.0, 0.0),
@@ -129,6 +136,7 @@ pub fn run_wedge(
         triangle_every: if pressure { 2 } else { 0 },
         keep_triangle_rows: false,
         vtk,
+        finished,
     };
     let rec = run_tool(bed, model, &tool.mesh, &spec, progress)?;
     summarise(preset, tool, seed, &rec)

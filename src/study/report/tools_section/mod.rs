@@ -31,6 +31,7 @@ pub fn full_options(preset: ToolPreset) -> StudyOptions {
         larger_bin: true,
         swing_seeds: preset.seeds.clone(),
         vtk: None,
+        finished: None,
         preset,
     }
 }

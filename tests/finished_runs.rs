@@ -1,0 +1,124 @@
+//! A tools study started again in the same folder recomputes nothing it finished: settled beds
+//! and tool runs are kept in `runs/` by the hash of their inputs and read back bit for bit; a
+//! changed input is a new record; a damaged record is recomputed; a run the overlap guard
+//! stopped is kept as stopped (`src/study/experiments/finished_runs.rs`).
+
+use std::path::PathBuf;
+
+use sandfish::SandfishError;
+use sandfish::study::experiments::finished_runs::FinishedRuns;
+use sandfish::study::experiments::presets::ToolPreset;
+use sandfish::study::experiments::soil_bin::SettledBed;
+use sandfish::study::experiments::soil_bin_pour::settle_bed;
+use sandfish::study::experiments::wedge::{WedgeOutputs, WedgeRun, run_wedge, smooth_wedge};
+
+/// The quick preset in a 100 × 50 mm bin, 30 mm deep, settled for 20–30 ms; 6 ms wedge runs.
+fn small_preset() -> ToolPreset {
+    let mut p = ToolPreset::by_name("quick").unwrap();
+    p.bin.length_m = 0.10;
+    p.bin.width_m = 0.05;
+    p.bin.bed_height_m = 0.03;
+    p.bin.min_settle_s = 0.02;
+    p.bin.max_settle_s = 0.03;
+    p.duration_s = 0.006;
+    p.window_s = (0.002, 0.006);
+    p
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sandfish_finished_runs_{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn wedge(
+    p: &ToolPreset,
+    bed: &SettledBed,
+    store: &FinishedRuns,
+) -> Result<WedgeRun, SandfishError> {
+    let model = p.bin.soil_model().unwrap();
+    let tool = smooth_wedge(40.0, p.tool_scale).unwrap();
+    let outputs = WedgeOutputs {
+        pressure: true,
+        finished: Some(store.clone()),
+        ..WedgeOutputs::default()
+    };
+    run_wedge(p, bed, &model, &tool, 1, outputs, &mut |_, _| {})
+}
+
+fn bits(run: &WedgeRun) -> Vec<u64> {
+    let series = run.series.iter().flat_map(|&(t, f)| [t, f]);
+    let pressure = run.triangle_pressure_pa.iter().flatten().copied();
+    series.chain(pressure).map(f64::to_bits).collect()
+}
+
+fn records(dir: &std::path::Path, prefix: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn beds_and_tool_runs_are_read_back_bit_for_bit_and_keyed_by_their_inputs() {
+    let dir = fresh_dir("keyed");
+    let store = FinishedRuns::in_folder(&dir);
+    let p = small_preset();
+    let bed = store
+        .bed(&p.bin, || settle_bed(&p.bin, &mut |_, _| {}))
+        .unwrap();
+    // The second request must not settle again.
+    let again = store
+        .bed(&p.bin, || panic!("a kept bed is settled again"))
+        .unwrap();
+    assert!(again == bed, "a kept bed differs from the settled one");
+
+    let first = wedge(&p, &bed, &store).unwrap();
+    let tool_records = records(&dir, "tool_");
+    assert_eq!(tool_records.len(), 1);
+    let second = wedge(&p, &bed, &store).unwrap();
+    assert_eq!(bits(&first), bits(&second));
+    assert_eq!(records(&dir, "tool_").len(), 1, "a kept run was run again");
+
+    // A damaged record is recomputed, to the same bits.
+    std::fs::write(&tool_records[0], b"not a record").unwrap();
+    assert_eq!(bits(&wedge(&p, &bed, &store).unwrap()), bits(&first));
+
+    // Another duration is another run.
+    let longer = ToolPreset {
+        duration_s: 0.007,
+        window_s: (0.002, 0.007),
+        ..p.clone()
+    };
+    wedge(&longer, &bed, &store).unwrap();
+    assert_eq!(records(&dir, "tool_").len(), 2);
+}
+
+#[test]
+fn a_run_the_guard_stopped_is_kept_as_stopped() {
+    let dir = fresh_dir("stopped");
+    let store = FinishedRuns::in_folder(&dir);
+    let mut p = small_preset();
+    let bed = settle_bed(&p.bin, &mut |_, _| {}).unwrap();
+    // The bed's own contacts overlap by about 1 % of a radius; a 5 % guard stops the run once
+    // the wedge presses grains together.
+    p.max_overlap_fraction = 0.05;
+    let message = match wedge(&p, &bed, &store) {
+        Err(SandfishError::Simulation { message }) => message,
+        other => panic!("expected the overlap guard to stop the run, got {other:?}"),
+    };
+    let record = records(&dir, "tool_");
+    assert_eq!(record.len(), 1);
+    let modified = std::fs::metadata(&record[0]).unwrap().modified().unwrap();
+    match wedge(&p, &bed, &store) {
+        Err(SandfishError::Simulation { message: again }) => assert_eq!(again, message),
+        other => panic!("expected the kept stop, got {other:?}"),
+    }
+    assert_eq!(
+        std::fs::metadata(&record[0]).unwrap().modified().unwrap(),
+        modified
+    );
+}
