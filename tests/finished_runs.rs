@@ -122,3 +122,47 @@ fn a_run_the_guard_stopped_is_kept_as_stopped() {
         modified
     );
 }
+
+/// The quick repose test at Table 9 without cohesion, filled to half the quick height.
+fn small_repose_run() -> sandfish::study::experiments::repose::ReposeRun {
+    use sandfish::study::experiments::repose::{ReposeFactors, ReposePreset, ReposeRun};
+    let mut preset = ReposePreset::quick();
+    preset.fill_height_m *= 0.5;
+    ReposeRun {
+        factors: ReposeFactors::from_paper_columns([
+            0.4, 2100.0, 20.0, 0.187, 0.54, 0.462, 0.355, 0.7, 0.5, 0.0,
+        ]),
+        preset,
+        seed: 1,
+    }
+}
+
+#[test]
+fn an_interrupted_repose_run_continues_from_its_last_phase_bit_for_bit() {
+    use sandfish::study::experiments::repose::{run_repose, run_repose_kept};
+    let run = small_repose_run();
+    let whole = run_repose(&run).unwrap();
+    let dir = fresh_dir("repose");
+    let store = FinishedRuns::in_folder(&dir);
+    run_repose_kept(&run, Some(&store)).unwrap();
+    let phases = records(&dir, "phase_");
+    assert_eq!(phases.len(), 3, "{phases:?}");
+    // Interrupted after the settle phase: only its record is left.
+    for p in phases
+        .iter()
+        .filter(|p| !p.to_string_lossy().contains("settled"))
+    {
+        std::fs::remove_file(p).unwrap();
+    }
+    let resumed = run_repose_kept(&run, Some(&store)).unwrap();
+    let pile_bits = |o: &sandfish::study::experiments::repose::ReposeOutcome| {
+        o.pile
+            .iter()
+            .flat_map(|p| [p.position_m.x, p.position_m.y, p.position_m.z, p.radius_m])
+            .map(f64::to_bits)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(pile_bits(&resumed), pile_bits(&whole));
+    assert_eq!(resumed.steps, whole.steps);
+    assert_eq!(resumed.settled_fill, whole.settled_fill);
+}

@@ -35,6 +35,7 @@ fn study() -> &'static ToolStudy {
             // The swing at all six seeds: its seed mean needs them (docs/tools-in-soil.md §7.4).
             swing_seeds: ToolPreset::quick().seeds,
             vtk: None,
+            finished: None,
         };
         run_study(&opts, &mut |_, _| {}).expect("quick study runs")
     })

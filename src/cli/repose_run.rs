@@ -5,8 +5,9 @@ use sandfish::Result;
 use sandfish::engine::io::write_atomically;
 use sandfish::study::analysis::repose_angle::pile_csv;
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
+use sandfish::study::experiments::finished_runs::FinishedRuns;
 use sandfish::study::experiments::repose::{
-    ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose,
+    ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose_kept,
 };
 use std::path::PathBuf;
 
@@ -111,7 +112,10 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
         preset,
         seed: args.seed.unwrap_or(base.seed),
     };
-    let outcome = run_repose(&run)?;
+    // With --out, each finished phase is kept in OUT/runs/: the same command continues an
+    // interrupted run from its last finished phase.
+    let finished = args.out.as_deref().map(FinishedRuns::in_folder);
+    let outcome = run_repose_kept(&run, finished.as_ref())?;
     println!("{}", outcome.summary());
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(|e| sandfish::SandfishError::io(dir, e))?;

@@ -1,5 +1,10 @@
-//! The finished simulations of an experiment folder, so that an interrupted `tools` (or
-//! `reproduce`) started again with the same output folder recomputes nothing it has finished.
+//! The finished simulations of an experiment folder, so that an interrupted `tools`, `repose`
+//! (or `reproduce`) started again with the same output folder recomputes nothing it has
+//! finished.
+//!
+//! A protocol's phases are kept too: the [`World`] at the end of a phase, with what the phase
+//! measured, so that a run interrupted in a later phase continues from there bit for bit
+//! (`engine::record::checkpoint` holds the same state).
 //!
 //! Each finished simulation is one file in `DIR/runs/`, named by the FNV-1a hash of everything
 //! that determines it: a settled bed by its [`SoilBinSpec`] (Debug text, exact to the last bit of
@@ -21,6 +26,7 @@ use crate::engine::geometry::TriangleMesh;
 use crate::engine::io::write_atomically;
 use crate::engine::record::binary;
 use crate::engine::record::hash::fnv1a_64;
+use crate::engine::world::World;
 use crate::{Result, SandfishError};
 
 /// First bytes of every record file.
@@ -110,6 +116,32 @@ impl FinishedRuns {
         };
         self.write_outcome(&path, &outcome)?;
         result
+    }
+
+    /// The world at the end of phase `phase` of the run keyed `key`, with the phase's data, if
+    /// this folder holds it.
+    pub fn phase<T: for<'de> Deserialize<'de>>(
+        &self,
+        key: u64,
+        phase: &str,
+    ) -> Result<Option<(World, T)>> {
+        let path = self.path(&format!("phase_{phase}"), key, "bin");
+        Ok(match read_outcome::<(World, T)>(&path)? {
+            Some(Outcome::Finished(state)) => Some(state),
+            _ => None,
+        })
+    }
+
+    /// Keeps the world at the end of phase `phase` of the run keyed `key`, with `data`.
+    pub fn keep_phase<T: Serialize>(
+        &self,
+        key: u64,
+        phase: &str,
+        world: &World,
+        data: &T,
+    ) -> Result<()> {
+        let path = self.path(&format!("phase_{phase}"), key, "bin");
+        self.write_outcome(&path, &Outcome::<(&World, &T)>::Finished((world, data)))
     }
 
     fn path(&self, kind: &str, key: u64, ext: &str) -> PathBuf {

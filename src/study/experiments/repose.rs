@@ -11,8 +11,10 @@
 use std::time::Instant;
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use crate::engine::coarse_grain::CoarseGrainRecord;
+use crate::engine::record::hash::fnv1a_64;
 use crate::engine::record::vtk::particles_vtk;
 use crate::engine::world::World;
 use crate::study::analysis::repose_angle::{
@@ -20,6 +22,7 @@ use crate::study::analysis::repose_angle::{
 };
 use crate::{Result, SandfishError};
 
+use super::finished_runs::FinishedRuns;
 use super::protocol::steps_in;
 pub use super::repose_params::{
     GRAVITY_M_S2, MIN_SETTLE_S, PARKED_TUBE_LIFT_M, POISSON_RATIO_CAP, ReposeFactors, ReposeJkr,
@@ -80,28 +83,99 @@ pub struct ReposeOutcome {
 /// Runs the lifting-cylinder test: the run's scenario ([`repose_scenario`]) builds the world,
 /// then the three phases of [`super::repose_phases`] and the angle measurement.
 pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
+    run_repose_kept(run, None)
+}
+
+/// What the phases finished so far have measured; kept with the world at each phase's end.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+struct PhaseState {
+    settle_s: Option<f64>,
+    settled_fill: Vec<PileParticle>,
+    lift_end_s: Option<f64>,
+    rest: Option<Rest>,
+    /// Wall-clock seconds spent in the phases so far.
+    wall_s: f64,
+}
+
+/// [`run_repose`], keeping the world at the end of each phase in `finished` and starting from
+/// the latest phase it holds for this run: an interrupted run continues bit for bit.
+pub fn run_repose_kept(run: &ReposeRun, finished: Option<&FinishedRuns>) -> Result<ReposeOutcome> {
     let preset = &run.preset;
     let apparatus = repose_scenario(run)?;
-    let mut world = apparatus.scenario.build_world()?;
-    let dt = world.time_step();
+    let key = fnv1a_64(format!("{:016x} {run:?}", apparatus.scenario.hash()).as_bytes());
+    let kept = |phase: &str| match finished {
+        Some(store) => store.phase::<PhaseState>(key, phase),
+        None => Ok(None),
+    };
+    let keep = |phase: &str, world: &World, state: &PhaseState| match finished {
+        Some(store) => store.keep_phase(key, phase, world, state),
+        None => Ok(()),
+    };
+    let (mut world, mut state) = match (kept("rested")?, kept("lifted")?, kept("settled")?) {
+        (Some(k), _, _) | (None, Some(k), _) | (None, None, Some(k)) => k,
+        (None, None, None) => (apparatus.scenario.build_world()?, PhaseState::default()),
+    };
+    let check_steps = steps_in(preset.check_interval_s, world.time_step());
     let clock = Instant::now();
-    let check_steps = steps_in(preset.check_interval_s, dt);
-    let settle_s = settle_fill(&mut world, preset, check_steps)?;
-    let settled_fill = pile_in_id_order(&world);
-    let lift_end = lift_tube(
-        &mut world,
-        preset,
-        apparatus.tube.clone(),
-        apparatus.r_max_m,
-        check_steps,
-    )?;
+    let elapsed = |state: &PhaseState| state.wall_s + clock.elapsed().as_secs_f64();
+    let settle_s = match state.settle_s {
+        Some(t) => t,
+        None => {
+            let t = settle_fill(&mut world, preset, check_steps)?;
+            state.settle_s = Some(t);
+            state.settled_fill = pile_in_id_order(&world);
+            keep(
+                "settled",
+                &world,
+                &PhaseState {
+                    wall_s: elapsed(&state),
+                    ..state.clone()
+                },
+            )?;
+            t
+        }
+    };
+    let lift_end = match state.lift_end_s {
+        Some(t) => t,
+        None => {
+            let tube = apparatus.tube.clone();
+            let t = lift_tube(&mut world, preset, tube, apparatus.r_max_m, check_steps)?;
+            state.lift_end_s = Some(t);
+            keep(
+                "lifted",
+                &world,
+                &PhaseState {
+                    wall_s: elapsed(&state),
+                    ..state.clone()
+                },
+            )?;
+            t
+        }
+    };
     let options = ReposeOptions {
         axis_xy_m: Some((0.0, 0.0)),
         sectors: preset.sectors,
         ..ReposeOptions::default()
     };
-    let rest = come_to_rest(&mut world, preset, &options, apparatus.r_min_m, check_steps)?;
-    let wall_s = clock.elapsed().as_secs_f64();
+    let rest = match state.rest {
+        Some(rest) => rest,
+        None => {
+            let r_min = apparatus.r_min_m;
+            let rest = come_to_rest(&mut world, preset, &options, r_min, check_steps)?;
+            state.rest = Some(rest);
+            keep(
+                "rested",
+                &world,
+                &PhaseState {
+                    wall_s: elapsed(&state),
+                    ..state.clone()
+                },
+            )?;
+            rest
+        }
+    };
+    let wall_s = elapsed(&state);
+    let settled_fill = state.settled_fill;
     let phases = Phases {
         settle_s,
         lift_s: lift_end - settle_s,

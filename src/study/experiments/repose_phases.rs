@@ -100,7 +100,7 @@ pub fn lift_tube(
 }
 
 /// How phase 3 ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rest {
     /// Whether the rest criterion was met (false: stopped at `rest_max_s`).
     pub at_rest: bool,

@@ -4,7 +4,7 @@ use crate::{Result, SandfishError};
 use nalgebra::Vector3;
 
 /// One sphere of a pile.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PileParticle {
     /// Centre (m).
     pub position_m: Vector3<f64>,
