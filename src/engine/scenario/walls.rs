@@ -33,6 +33,7 @@ pub(super) fn walls(
 }
 
 /// The wall of one `[[geometry]]` entry at `path`.
+// One short arm per geometry kind (about 85 lines): the kinds read best side by side.
 fn wall(
     path: &str,
     g: &GeometryEntry,

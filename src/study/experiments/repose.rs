@@ -97,85 +97,102 @@ struct PhaseState {
     wall_s: f64,
 }
 
+/// Where a run's phases are kept: the store, the run's key and the clock of this start.
+struct KeptPhases<'a> {
+    store: Option<&'a FinishedRuns>,
+    key: u64,
+    clock: Instant,
+}
+
+impl KeptPhases<'_> {
+    /// The world and state at the end of the latest phase kept, if any.
+    fn latest(&self) -> Result<Option<(World, PhaseState)>> {
+        let Some(store) = self.store else {
+            return Ok(None);
+        };
+        for phase in ["rested", "lifted", "settled"] {
+            if let Some(kept) = store.phase(self.key, phase)? {
+                return Ok(Some(kept));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Wall-clock seconds of the phases so far: those of `state` and this start's.
+    fn elapsed(&self, state: &PhaseState) -> f64 {
+        state.wall_s + self.clock.elapsed().as_secs_f64()
+    }
+
+    /// Keeps the world at the end of `phase` with `state`.
+    fn keep(&self, phase: &str, world: &World, state: &PhaseState) -> Result<()> {
+        let Some(store) = self.store else {
+            return Ok(());
+        };
+        let wall_s = self.elapsed(state);
+        store.keep_phase(
+            self.key,
+            phase,
+            world,
+            &PhaseState {
+                wall_s,
+                ..state.clone()
+            },
+        )
+    }
+}
+
 /// [`run_repose`], keeping the world at the end of each phase in `finished` and starting from
 /// the latest phase it holds for this run: an interrupted run continues bit for bit.
 pub fn run_repose_kept(run: &ReposeRun, finished: Option<&FinishedRuns>) -> Result<ReposeOutcome> {
     let preset = &run.preset;
     let apparatus = repose_scenario(run)?;
-    let key = fnv1a_64(format!("{:016x} {run:?}", apparatus.scenario.hash()).as_bytes());
-    let kept = |phase: &str| match finished {
-        Some(store) => store.phase::<PhaseState>(key, phase),
-        None => Ok(None),
+    let kept = KeptPhases {
+        store: finished,
+        key: fnv1a_64(format!("{:016x} {run:?}", apparatus.scenario.hash()).as_bytes()),
+        clock: Instant::now(),
     };
-    let keep = |phase: &str, world: &World, state: &PhaseState| match finished {
-        Some(store) => store.keep_phase(key, phase, world, state),
-        None => Ok(()),
-    };
-    let (mut world, mut state) = match (kept("rested")?, kept("lifted")?, kept("settled")?) {
-        (Some(k), _, _) | (None, Some(k), _) | (None, None, Some(k)) => k,
-        (None, None, None) => (apparatus.scenario.build_world()?, PhaseState::default()),
+    let (mut world, mut state) = match kept.latest()? {
+        Some(latest) => latest,
+        None => (apparatus.scenario.build_world()?, PhaseState::default()),
     };
     let check_steps = steps_in(preset.check_interval_s, world.time_step());
-    let clock = Instant::now();
-    let elapsed = |state: &PhaseState| state.wall_s + clock.elapsed().as_secs_f64();
-    let settle_s = match state.settle_s {
-        Some(t) => t,
-        None => {
-            let t = settle_fill(&mut world, preset, check_steps)?;
-            state.settle_s = Some(t);
-            state.settled_fill = pile_in_id_order(&world);
-            keep(
-                "settled",
-                &world,
-                &PhaseState {
-                    wall_s: elapsed(&state),
-                    ..state.clone()
-                },
-            )?;
-            t
-        }
-    };
-    let lift_end = match state.lift_end_s {
-        Some(t) => t,
-        None => {
-            let tube = apparatus.tube.clone();
-            let t = lift_tube(&mut world, preset, tube, apparatus.r_max_m, check_steps)?;
-            state.lift_end_s = Some(t);
-            keep(
-                "lifted",
-                &world,
-                &PhaseState {
-                    wall_s: elapsed(&state),
-                    ..state.clone()
-                },
-            )?;
-            t
-        }
-    };
+    if state.settle_s.is_none() {
+        state.settle_s = Some(settle_fill(&mut world, preset, check_steps)?);
+        state.settled_fill = pile_in_id_order(&world);
+        kept.keep("settled", &world, &state)?;
+    }
+    if state.lift_end_s.is_none() {
+        let (tube, r_max) = (apparatus.tube.clone(), apparatus.r_max_m);
+        state.lift_end_s = Some(lift_tube(&mut world, preset, tube, r_max, check_steps)?);
+        kept.keep("lifted", &world, &state)?;
+    }
     let options = ReposeOptions {
         axis_xy_m: Some((0.0, 0.0)),
         sectors: preset.sectors,
         ..ReposeOptions::default()
     };
-    let rest = match state.rest {
-        Some(rest) => rest,
-        None => {
-            let r_min = apparatus.r_min_m;
-            let rest = come_to_rest(&mut world, preset, &options, r_min, check_steps)?;
-            state.rest = Some(rest);
-            keep(
-                "rested",
-                &world,
-                &PhaseState {
-                    wall_s: elapsed(&state),
-                    ..state.clone()
-                },
-            )?;
-            rest
-        }
+    if state.rest.is_none() {
+        let r_min = apparatus.r_min_m;
+        state.rest = Some(come_to_rest(
+            &mut world,
+            preset,
+            &options,
+            r_min,
+            check_steps,
+        )?);
+        kept.keep("rested", &world, &state)?;
+    }
+    let wall_s = kept.elapsed(&state);
+    let PhaseState {
+        settle_s: Some(settle_s),
+        lift_end_s: Some(lift_end),
+        rest: Some(rest),
+        settled_fill,
+        ..
+    } = state
+    else {
+        unreachable!("each phase above has run or was read back");
     };
-    let wall_s = elapsed(&state);
-    let settled_fill = state.settled_fill;
     let phases = Phases {
         settle_s,
         lift_s: lift_end - settle_s,
