@@ -193,6 +193,52 @@ fn friction_load_is_thornton_or_the_net_force() {
     assert_eq!(n_h_net, n_h);
 }
 
+/// The third reading, `Repulsive`: N = 4E*a³/(3R*), the Hertzian term of
+/// F_JKR = 4E*a³/(3R*) − √(16πγE*a³) (γ the surface energy, work of adhesion 2γ). Closed forms: N = 4F_c at the zero-load radius
+/// a₀ = (9πγR*²/E*)^{1/3} (there 4E*a₀³/(3R*) = 12πγR*), N = F_c at the classical pull-off radius
+/// a₀/4^{1/3} (where F_JKR = −F_c), and N = F_JKR + √(16πγE*a³) at any a, in compression and in
+/// tension. It differs from F + 2F_c everywhere but at the pull-off radius.
+#[test]
+fn friction_load_is_the_repulsive_hertz_term() {
+    let p =
+        params(CohesionModel::JkrEdem, GAMMA).with_jkr_friction_load(JkrFrictionLoad::Repulsive);
+    let thornton = params(CohesionModel::JkrEdem, GAMMA);
+    let f_c = jkr_pulloff_force(GAMMA, p.r_star);
+    let a0 = jkr_zero_load_contact_radius(p.e_star, p.r_star, GAMMA);
+    let load = |p: &ContactParams, a: f64| {
+        let overlap = jkr_overlap(a, p.e_star, p.r_star, GAMMA);
+        let f = evaluate(&geometry(overlap), p, &mut ContactHistory::default(), 1e-7);
+        (f.normal_force, f.sliding_limit / p.static_friction)
+    };
+    let adhesive = |a: f64| (16.0 * PI * GAMMA * p.e_star * a.powi(3)).sqrt();
+    // Tolerances: a → δ → a round trip through the stable-root inversion (1e-13 relative,
+    // zero_load_radius_and_pulloff) enters N as a³: a few 1e-13 of N. A wrong power of s or a
+    // missing 4/(3π) moves N by tens of percent.
+    let (f, n) = load(&p, a0);
+    assert!(f.abs() < 1e-12 * f_c);
+    assert!(
+        (n / (4.0 * f_c) - 1.0).abs() < 1e-12,
+        "{n} vs {}",
+        4.0 * f_c
+    );
+    let a_pull = a0 / 4f64.cbrt();
+    let (f, n) = load(&p, a_pull);
+    assert!((f / -f_c - 1.0).abs() < 1e-12, "{f} vs {}", -f_c);
+    assert!((n / f_c - 1.0).abs() < 1e-12);
+    let (_, n_thornton) = load(&thornton, a_pull);
+    assert!((n_thornton / n - 1.0).abs() < 1e-12);
+    for a in [0.7 * a0, 2.0 * a0, 5.0 * a0] {
+        let (f, n) = load(&p, a);
+        assert!(
+            (n / (f + adhesive(a)) - 1.0).abs() < 1e-12,
+            "a/a0 = {}",
+            a / a0
+        );
+        let (_, n_thornton) = load(&thornton, a);
+        assert!((n / n_thornton - 1.0).abs() > 1e-3, "a/a0 = {}", a / a0);
+    }
+}
+
 #[test]
 fn quasi_static_displacement_controlled_separation_reaches_3_pi_gamma_r() {
     // Pull the pair apart from δ̂ = 5 to past δ_c in steps of 1e-3 δ_u, as a rigid loading

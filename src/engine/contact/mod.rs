@@ -48,6 +48,10 @@ pub enum JkrFrictionLoad {
     /// N = max(F_JKR, 0), the net elastic normal force: the adhesion adds no friction, and a
     /// contact at its zero-load equilibrium or in tension slides and rolls freely.
     Net,
+    /// N = 4E*a³/(3R*), the Hertzian (repulsive) term of F_JKR = 4E*a³/(3R*) − √(16πγE*a³):
+    /// EDEM's manual has friction depend on "the positive repulsive part of JKR normal force".
+    /// 4F_c at zero load, F_c at the classical pull-off radius, above F_JKR + 2F_c in compression.
+    Repulsive,
 }
 
 /// Kinematics of one contact at the current instant, shape-independent.
@@ -325,7 +329,8 @@ struct NormalState {
     /// √a (m^½), for the damping coefficients.
     sqrt_contact_radius: f64,
     /// Load N for the Coulomb limit and the rolling torque (N, ≥ 0): the Hertz force, or under
-    /// JKR F_JKR + 2F_c or max(F_JKR, 0) ([`JkrFrictionLoad`]; `docs/contact-models.md` §Coulomb).
+    /// JKR F_JKR + 2F_c, max(F_JKR, 0) or 4E*a³/(3R*) ([`JkrFrictionLoad`];
+    /// `docs/contact-models.md` §Coulomb).
     friction_load: f64,
 }
 
@@ -355,6 +360,11 @@ fn jkr_state(params: &ContactParams, overlap: f64) -> NormalState {
             // F + 2F_c with F_c = 3πγR* = 3 F_u; ≥ F_c > 0 on the stable branch.
             JkrFrictionLoad::Thornton => elastic_force + 6.0 * params.jkr_force_unit,
             JkrFrictionLoad::Net => elastic_force.max(0.0),
+            // 4E*a³/(3R*) = F_u (4/(3π)) s⁶ at s = √(a/a_u).
+            JkrFrictionLoad::Repulsive => {
+                let s3 = root * root * root;
+                params.jkr_force_unit * (4.0 / (3.0 * std::f64::consts::PI)) * s3 * s3
+            }
         },
     }
 }
