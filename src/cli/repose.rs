@@ -1,20 +1,22 @@
-//! `sandfish repose-angle PILE.csv`: the angle-of-repose measurement of `docs/repose.md` on a
-//! pile from any DEM engine.
+//! `sandfish repose-angle PILE`: the angle-of-repose measurement of `docs/repose.md` on a
+//! pile from any DEM engine (a pile CSV) or on a sandfish snapshot (`.vtk`, `.vtu`).
 
 use clap::Args;
 use sandfish::Result;
 use sandfish::engine::io::write_atomically;
 use sandfish::engine::record::vtk::{particles_vtk, write_vtk};
+use sandfish::engine::record::vtk_read::read_particle_points;
 use sandfish::study::analysis::repose_angle::{
-    ReposeOptions, measure_repose_angle, parse_pile_csv,
+    PileParticle, ReposeOptions, measure_repose_angle, parse_pile_csv,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `repose-angle`.
 #[derive(Args)]
 pub struct ReposeAngleArgs {
     /// The pile file: `x,y,z,radius` rows in metres, one particle per line; an optional header
-    /// `x,y,z,radius`; `#` comments and blank lines skipped.
+    /// `x,y,z,radius`; `#` comments and blank lines skipped. A `.vtk` or `.vtu` particle
+    /// snapshot of `sandfish run` (point data `radius_m`) is read as a pile too.
     pile: PathBuf,
     /// Height of the floor the pile rests on (m).
     #[arg(long, default_value_t = 0.0)]
@@ -52,11 +54,31 @@ fn parse_xy(text: &str) -> std::result::Result<(f64, f64), String> {
     }
 }
 
+/// The pile's spheres: from a VTK snapshot (`.vtk`, `.vtu`) or else from a pile CSV.
+fn read_pile(pile: &Path) -> Result<Vec<PileParticle>> {
+    if matches!(
+        pile.extension().and_then(|e| e.to_str()),
+        Some("vtk" | "vtu")
+    ) {
+        let points = read_particle_points(pile)?;
+        return Ok(points
+            .positions
+            .into_iter()
+            .zip(points.radii_m)
+            .map(|(position_m, radius_m)| PileParticle {
+                position_m,
+                radius_m,
+            })
+            .collect());
+    }
+    let text = std::fs::read_to_string(pile).map_err(|e| sandfish::SandfishError::io(pile, e))?;
+    parse_pile_csv(&pile.display().to_string(), &text)
+}
+
 /// Read the pile, measure, print the summary and write the requested files.
 pub fn run(args: ReposeAngleArgs) -> Result<()> {
     let pile = &args.pile;
-    let text = std::fs::read_to_string(pile).map_err(|e| sandfish::SandfishError::io(pile, e))?;
-    let particles = parse_pile_csv(&pile.display().to_string(), &text)?;
+    let particles = read_pile(pile)?;
     let options = ReposeOptions {
         floor_z_m: args.floor_z,
         sectors: args.sectors,

@@ -323,6 +323,24 @@ impl World {
         self.wall_contacts.current.len()
     }
 
+    /// Per particle slot, the number of contacts in force on it: particle–particle contacts
+    /// (counted on both partners) plus particle–wall contacts. Read-only bookkeeping for output.
+    pub fn contact_counts(&self) -> Vec<u32> {
+        let mut counts = vec![0u32; self.particles.len()];
+        for i in 0..self.list.start.len().saturating_sub(1) {
+            for k in self.list.start[i] as usize..self.list.start[i + 1] as usize {
+                if self.pair_contacts.slot[k] != NO_CONTACT {
+                    counts[i] += 1;
+                    counts[self.list.partner[k] as usize] += 1;
+                }
+            }
+        }
+        for c in &self.wall_contacts.current {
+            counts[c.particle as usize] += 1;
+        }
+        counts
+    }
+
     /// Largest particle–particle interaction range (m): the JKR δ_c of the largest spheres, 0
     /// without cohesion.
     pub fn interaction_range(&self) -> f64 {

@@ -112,14 +112,20 @@ fn header(title: &str) -> String {
     format!("# vtk DataFile Version 3.0\n{title}\nASCII\nDATASET POLYDATA\n")
 }
 
-fn write_points(s: &mut String, field: &str, points: &[Vector3<f64>]) -> Result<()> {
-    if let Some(i) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
-        return Err(SandfishError::invalid(
+/// Refuses a point with a non-finite coordinate, naming it as `field[i]`.
+pub(super) fn check_points(field: &str, points: &[Vector3<f64>]) -> Result<()> {
+    match points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        None => Ok(()),
+        Some(i) => Err(SandfishError::invalid(
             format!("{field}[{i}]"),
             format!("{:?}", points[i].as_slice()),
             "finite coordinates",
-        ));
+        )),
     }
+}
+
+fn write_points(s: &mut String, field: &str, points: &[Vector3<f64>]) -> Result<()> {
+    check_points(field, points)?;
     let _ = writeln!(s, "POINTS {} double", points.len());
     for p in points {
         let _ = writeln!(s, "{} {} {}", num(p.x), num(p.y), num(p.z));
@@ -137,7 +143,8 @@ fn num(v: f64) -> String {
     }
 }
 
-fn check_arrays(field: &str, expected: usize, arrays: &[DataArray<'_>]) -> Result<()> {
+/// Refuses arrays with a bad name, a length other than `expected` or a non-finite value.
+pub(super) fn check_arrays(field: &str, expected: usize, arrays: &[DataArray<'_>]) -> Result<()> {
     for a in arrays {
         let name = a.name();
         if name.is_empty() || name.chars().any(char::is_whitespace) {

@@ -467,4 +467,27 @@ pub struct OutputSection {
     /// Interval of `checkpoint.bin`.
     #[serde(default)]
     pub checkpoint_interval_s: Option<f64>,
+    /// Encoding of the VTK snapshots: `ascii` (legacy `.vtk`, default) or `binary` (XML `.vtu`).
+    /// Left out of the encoding when `ascii`, so the scenario hash of a file that does not name
+    /// it stays what it was before the key existed (its checkpoints still resume).
+    #[serde(default, skip_serializing_if = "VtkFormat::is_ascii")]
+    pub vtk_format: VtkFormat,
+}
+
+/// `[output] vtk_format`: how the particle and wall snapshots are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VtkFormat {
+    /// Legacy VTK text (`particles_NNNNNN.vtk`, `walls_NNNNNN.vtk`) indexed by `.vtk.series`.
+    #[default]
+    Ascii,
+    /// VTK XML UnstructuredGrid with raw appended binary (`particles_NNNNNN.vtu`, `walls_NNNNNN.vtu`)
+    /// indexed by `.pvd` collections, with angular velocity and contact counts per particle.
+    Binary,
+}
+
+impl VtkFormat {
+    fn is_ascii(&self) -> bool {
+        *self == VtkFormat::Ascii
+    }
 }

@@ -6,7 +6,10 @@
 //! - `series.csv`: one row per series interval. While running, rows stream into
 //!   `series.csv.tmp`; at each checkpoint and at the end a complete copy replaces `series.csv`
 //!   atomically, so `series.csv` always ends on a whole row.
-//! - `particles_NNNNNN.vtk`: snapshots, each written atomically.
+//! - `particles_NNNNNN.vtk` and `walls_NNNNNN.vtk` (or `.vtu` with `vtk_format = "binary"`):
+//!   snapshots, each written atomically, indexed with their times by `particles.vtk.series`
+//!   and `walls.vtk.series` (or `particles.pvd`, `walls.pvd`); see `outputs`.
+//! - `pile.csv`: the particles at the end (`x,y,z,radius`, what `sandfish repose-angle` reads).
 //! - `checkpoint.bin`: the latest checkpoint (`record::checkpoint`), written atomically.
 //! - `summary.md`: what ran and why it stopped, written atomically at the end.
 
@@ -21,7 +24,8 @@ use super::{OutputSteps, Scenario};
 use crate::engine::record::checkpoint::{RunProgress, read_checkpoint, write_checkpoint};
 use crate::engine::world::World;
 use crate::{Result, SandfishError};
-use outputs::{write_snapshot, write_summary};
+pub use outputs::PILE_FILE;
+use outputs::{Snapshots, write_pile, write_summary};
 use series::Series;
 
 /// Name of the checkpoint file in the output folder.
@@ -83,6 +87,7 @@ struct Run<'a> {
     world: World,
     progress: RunProgress,
     series: Option<Series>,
+    snapshots: Snapshots,
     cadence: OutputSteps,
     first_step: u64,
     interrupted: bool,
@@ -110,9 +115,11 @@ impl<'a> Run<'a> {
             )?),
             None => None,
         };
+        let snapshots = Snapshots::open(out, scenario, world.walls().len(), progress.vtk_written);
         Ok(Run {
             scenario,
             out,
+            snapshots,
             checkpoint_path,
             first_step: world.step_count(),
             world,
@@ -163,7 +170,7 @@ impl<'a> Run<'a> {
             s.row(&self.world, self.progress.removed_by_outflow.len())?;
         }
         if every(self.cadence.vtk, step) {
-            write_snapshot(self.out, &self.world, self.progress.vtk_written)?;
+            self.snapshots.write(&self.world)?;
             self.progress.vtk_written += 1;
         }
         Ok(())
@@ -204,6 +211,7 @@ impl<'a> Run<'a> {
         if let Some(s) = self.series.take() {
             s.finish()?;
         }
+        write_pile(self.out, &self.world)?;
         let stop = if self.interrupted {
             "interrupted; resume with `sandfish run --resume`".to_string()
         } else if self.world.step_count() < self.scenario.steps() {
