@@ -1,14 +1,23 @@
 //! The plotting area of an SVG plot: the pixel mapping, the axes with round ticks, the title
-//! and labels; the viridis colour scale and XML escaping.
+//! and labels, laid out from measured text (`text`) so that nothing is cut; the viridis colour
+//! scale and XML escaping.
 
+use super::text::{FONT_FAMILY, fit_text, text_width_px};
 use std::fmt::Write;
 
-/// Margins of the plotting area (px): left, right, top, bottom.
-const MARGIN: (f64, f64, f64, f64) = (70.0, 20.0, 40.0, 55.0);
+/// Font sizes (px): title (largest), axis labels, tick labels.
+const TITLE_PX: f64 = 15.0;
+const LABEL_PX: f64 = 13.0;
+const TICK_PX: f64 = 11.0;
+/// Smallest size a title or label is shrunk to before it is broken into lines.
+const MIN_TEXT_PX: f64 = 11.0;
+/// Space right of the plotting area and below it (x ticks and x label) (px).
+const RIGHT_PAD: f64 = 20.0;
+const BOTTOM_PAD: f64 = 55.0;
 
 /// Pixel mapping and axes of one plotting area.
 pub(super) struct Frame {
-    width: f64,
+    canvas_width: f64,
     height: f64,
     pub(super) left: f64,
     pub(super) right: f64,
@@ -16,20 +25,46 @@ pub(super) struct Frame {
     pub(super) bottom: f64,
     x: (f64, f64),
     y: (f64, f64),
+    title_px: f64,
+    title_lines: Vec<String>,
 }
 
 impl Frame {
-    pub(super) fn new(width: f64, height: f64, x: (f64, f64), y: (f64, f64)) -> Self {
+    /// The layout of a `width` × `height` plot of the ranges `x`, `y` with `title`, on a canvas
+    /// `side` px wider (room for a legend or colour bar right of the plotting area). The left
+    /// margin fits the widest y tick label; the top fits the title, shrunk or broken into lines
+    /// to fit the canvas width.
+    pub(super) fn new(
+        width: f64,
+        height: f64,
+        x: (f64, f64),
+        y: (f64, f64),
+        title: &str,
+        side: f64,
+    ) -> Self {
         let widen = |(a, b): (f64, f64)| if b > a { (a, b) } else { (a - 0.5, a + 0.5) };
+        let (x, y) = (widen(x), widen(y));
+        let canvas_width = width + side;
+        let yt = nice_ticks(y.0, y.1, 6);
+        let ystep = tick_step(&yt);
+        let widest_tick = yt
+            .iter()
+            .map(|t| text_width_px(&format_tick(*t, ystep), TICK_PX))
+            .fold(0.0, f64::max);
+        let (title_px, title_lines) = fit_text(title, TITLE_PX, MIN_TEXT_PX, canvas_width - 20.0);
+        let title_height = title_lines.len() as f64 * 1.25 * title_px;
         Frame {
-            width,
+            canvas_width,
             height,
-            left: MARGIN.0,
-            right: width - MARGIN.1,
-            top: MARGIN.2,
-            bottom: height - MARGIN.3,
-            x: widen(x),
-            y: widen(y),
+            // y label band (≈ 26 px) + gap + tick labels + gap to the axis.
+            left: (36.0 + widest_tick).max(50.0),
+            right: width - RIGHT_PAD,
+            top: 12.0 + title_height + 10.0,
+            bottom: height - BOTTOM_PAD,
+            x,
+            y,
+            title_px,
+            title_lines,
         }
     }
 
@@ -41,38 +76,61 @@ impl Frame {
         self.bottom - (y - self.y.0) / (self.y.1 - self.y.0) * (self.bottom - self.top)
     }
 
-    pub(super) fn open(&self, title: &str, x_label: &str, y_label: &str) -> String {
-        self.open_with_width(self.width, title, x_label, y_label)
-    }
-
-    /// SVG header, title, axis box, ticks with grid lines, and axis labels.
-    pub(super) fn open_with_width(
-        &self,
-        canvas_width: f64,
-        title: &str,
-        x_label: &str,
-        y_label: &str,
-    ) -> String {
+    /// SVG header, title, ticks with grid lines, the axis box and axis labels.
+    pub(super) fn open(&self, x_label: &str, y_label: &str) -> String {
         let mut s = String::new();
+        let (w, h) = (self.canvas_width, self.height);
         let _ = writeln!(
             s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{canvas_width:.0}" height="{:.0}" viewBox="0 0 {canvas_width:.0} {:.0}" font-family="sans-serif">"#,
-            self.height, self.height
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="{FONT_FAMILY}">"#
         );
         let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+        for (k, line) in self.title_lines.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                r#"<text class="title" x="{:.2}" y="{:.2}" text-anchor="middle" font-size="{}">{}</text>"#,
+                0.5 * w,
+                12.0 + self.title_px * (1.0 + 1.25 * k as f64),
+                self.title_px,
+                escape(line)
+            );
+        }
+        self.ticks(&mut s);
         let _ = writeln!(
             s,
-            r#"<text x="{:.2}" y="24" text-anchor="middle" font-size="15">{}</text>"#,
-            0.5 * (self.left + self.right),
-            escape(title)
+            r#"<rect class="plot-area" x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="none" stroke="black"/>"#,
+            self.left,
+            self.top,
+            self.right - self.left,
+            self.bottom - self.top
         );
+        let (x_px, _) = fit_text(x_label, LABEL_PX, 1.0, w - 20.0);
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.2}" y="{:.2}" text-anchor="middle" font-size="{x_px}">{}</text>"#,
+            0.5 * (self.left + self.right),
+            self.height - 14.0,
+            escape(x_label)
+        );
+        let (y_px, _) = fit_text(y_label, LABEL_PX, 1.0, self.bottom - self.top + 40.0);
+        let _ = writeln!(
+            s,
+            r#"<text transform="translate(18,{:.2}) rotate(-90)" text-anchor="middle" font-size="{y_px}">{}</text>"#,
+            0.5 * (self.top + self.bottom),
+            escape(y_label)
+        );
+        s
+    }
+
+    /// Grid lines and tick labels of both axes.
+    fn ticks(&self, s: &mut String) {
         let xt = nice_ticks(self.x.0, self.x.1, 6);
         let xstep = tick_step(&xt);
         for t in xt.iter().filter(|t| **t >= self.x.0 && **t <= self.x.1) {
             let x = self.px(*t);
             let _ = writeln!(
                 s,
-                r##"<line x1="{x:.2}" y1="{:.2}" x2="{x:.2}" y2="{:.2}" stroke="#e5e5e5"/><text x="{x:.2}" y="{:.2}" text-anchor="middle" font-size="11">{}</text>"##,
+                r##"<line x1="{x:.2}" y1="{:.2}" x2="{x:.2}" y2="{:.2}" stroke="#e5e5e5"/><text x="{x:.2}" y="{:.2}" text-anchor="middle" font-size="{TICK_PX}">{}</text>"##,
                 self.top,
                 self.bottom,
                 self.bottom + 16.0,
@@ -85,7 +143,7 @@ impl Frame {
             let y = self.py(*t);
             let _ = writeln!(
                 s,
-                r##"<line x1="{:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="#e5e5e5"/><text x="{:.2}" y="{:.2}" text-anchor="end" font-size="11">{}</text>"##,
+                r##"<line x1="{:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="#e5e5e5"/><text x="{:.2}" y="{:.2}" text-anchor="end" font-size="{TICK_PX}">{}</text>"##,
                 self.left,
                 self.right,
                 self.left - 6.0,
@@ -93,28 +151,6 @@ impl Frame {
                 format_tick(*t, ystep)
             );
         }
-        let _ = writeln!(
-            s,
-            r#"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="none" stroke="black"/>"#,
-            self.left,
-            self.top,
-            self.right - self.left,
-            self.bottom - self.top
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.2}" y="{:.2}" text-anchor="middle" font-size="13">{}</text>"#,
-            0.5 * (self.left + self.right),
-            self.height - 14.0,
-            escape(x_label)
-        );
-        let _ = writeln!(
-            s,
-            r#"<text transform="translate(18,{:.2}) rotate(-90)" text-anchor="middle" font-size="13">{}</text>"#,
-            0.5 * (self.top + self.bottom),
-            escape(y_label)
-        );
-        s
     }
 }
 

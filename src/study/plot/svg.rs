@@ -1,20 +1,27 @@
-//! Hand-written SVG plots: [`LinePlot`] (lines and/or markers with axes, ticks, labels and a
-//! legend — profiles, parity plots, time series) and [`HeatMap`] (a value on a rectilinear grid
-//! with a colour bar — pressure maps, response surfaces).
+//! Hand-written SVG plots: [`LinePlot`] (lines and/or markers with axes, ticks, labels, shaded
+//! interval bands and a legend — profiles, parity plots, time series) and [`HeatMap`] (a value on
+//! a rectilinear grid with a colour bar — pressure maps, response surfaces).
+//!
+//! Layout from measured text: the title shrinks or breaks into lines to fit the canvas, the left
+//! margin fits the tick labels, and the legend stands in its own box right of the plotting area
+//! (the canvas widens by its measured width), never over the data. A line series of one point
+//! is drawn as a marker; an interval is a [`Band`], a filled polygon.
 //!
 //! Output is deterministic text: the same data give the same bytes (coordinates are printed with
 //! two decimals of a pixel). Labels are XML-escaped. Non-finite data points are skipped.
 
 use super::frame::{Frame, escape, format_tick, nice_ticks, padded_range, tick_step, viridis};
+use super::legend::{Entry, Sample, legend_room, legend_svg};
+use super::text::text_width_px;
 use crate::{Result, SandfishError};
 use std::fmt::Write;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SeriesStyle {
-    /// A polyline through the points in order.
+    /// A polyline through the points in order (a single point: a marker).
     Line,
-    /// A dashed polyline (for fitted or reference lines).
+    /// A dashed polyline (for fitted or reference lines; a single point: a marker).
     DashedLine,
     /// A circle at each point.
     Markers,
@@ -52,6 +59,39 @@ impl Series {
     }
 }
 
+/// An interval (a confidence band, a min–max range) drawn as a shaded area between `lo` and
+/// `hi` over x; at a single x, a vertical bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Legend entry; an empty label keeps the band out of the legend.
+    pub label: String,
+    /// (x, lo, hi) in plot units, in x order.
+    pub points: Vec<(f64, f64, f64)>,
+    /// CSS colour of the fill (drawn at 25 % opacity).
+    pub color: String,
+}
+
+impl Band {
+    /// A band in `color`.
+    pub fn new(
+        label: impl Into<String>,
+        points: Vec<(f64, f64, f64)>,
+        color: impl Into<String>,
+    ) -> Self {
+        Band {
+            label: label.into(),
+            points,
+            color: color.into(),
+        }
+    }
+
+    fn finite_points(&self) -> impl Iterator<Item = &(f64, f64, f64)> {
+        self.points
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite() && p.2.is_finite())
+    }
+}
+
 /// Default palette (colour-blind-safe "Tableau 10" hues).
 const PALETTE: [&str; 10] = [
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
@@ -65,10 +105,12 @@ pub struct LinePlot {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Shaded intervals, drawn beneath the series.
+    pub bands: Vec<Band>,
     /// Axis limits; `None` fits the data (with 5 % margin, snapped to ticks).
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
-    /// Canvas size in pixels.
+    /// Size in pixels of the canvas without the legend (the legend widens it).
     pub width_px: f64,
     pub height_px: f64,
 }
@@ -85,6 +127,7 @@ impl LinePlot {
             x_label: x_label.into(),
             y_label: y_label.into(),
             series: Vec::new(),
+            bands: Vec::new(),
             x_range: None,
             y_range: None,
             width_px: 640.0,
@@ -98,22 +141,80 @@ impl LinePlot {
         self
     }
 
+    /// Add a shaded band (builder style).
+    pub fn with_band(mut self, band: Band) -> Self {
+        self.bands.push(band);
+        self
+    }
+
+    /// The data ranges: every finite series point and band bound.
+    fn data_ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+        let points = || {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().filter(finite))
+        };
+        let band_x = self
+            .bands
+            .iter()
+            .flat_map(|b| b.finite_points().map(|p| p.0));
+        let band_y = self
+            .bands
+            .iter()
+            .flat_map(|b| b.finite_points().flat_map(|p| [p.1, p.2]));
+        let x = self
+            .x_range
+            .unwrap_or_else(|| padded_range(points().map(|p| p.0).chain(band_x)));
+        let y = self
+            .y_range
+            .unwrap_or_else(|| padded_range(points().map(|p| p.1).chain(band_y)));
+        (x, y)
+    }
+
+    /// The series' colours (given or from the palette) and the legend rows, bands first.
+    fn colours_and_legend(&self) -> (Vec<String>, Vec<Entry>) {
+        let colours: Vec<String> = self
+            .series
+            .iter()
+            .enumerate()
+            .map(|(k, s)| s.color.clone().unwrap_or_else(|| PALETTE[k % 10].into()))
+            .collect();
+        let bands = self.bands.iter().map(|b| Entry {
+            label: b.label.clone(),
+            color: b.color.clone(),
+            sample: Sample::Band,
+        });
+        let series = self.series.iter().zip(&colours).map(|(s, c)| Entry {
+            label: s.label.clone(),
+            color: c.clone(),
+            sample: match s.style {
+                SeriesStyle::Line => Sample::Line,
+                SeriesStyle::DashedLine => Sample::DashedLine,
+                SeriesStyle::Markers => Sample::Marker,
+                SeriesStyle::LineAndMarkers => Sample::LineAndMarker,
+            },
+        });
+        let legend = bands
+            .chain(series)
+            .filter(|e| !e.label.is_empty())
+            .collect();
+        (colours, legend)
+    }
+
     /// Render the plot as a standalone SVG document.
     pub fn to_svg(&self) -> String {
-        let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-        let xs = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().filter(finite).map(|p| p.0));
-        let ys = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().filter(finite).map(|p| p.1));
-        let (x0, x1) = self.x_range.unwrap_or_else(|| padded_range(xs));
-        let (y0, y1) = self.y_range.unwrap_or_else(|| padded_range(ys));
-        let frame = Frame::new(self.width_px, self.height_px, (x0, x1), (y0, y1));
-        let mut svg = frame.open(&self.title, &self.x_label, &self.y_label);
-
+        let ((x0, x1), (y0, y1)) = self.data_ranges();
+        let (colours, legend) = self.colours_and_legend();
+        let frame = Frame::new(
+            self.width_px,
+            self.height_px,
+            (x0, x1),
+            (y0, y1),
+            &self.title,
+            legend_room(&legend),
+        );
+        let mut svg = frame.open(&self.x_label, &self.y_label);
         let _ = writeln!(
             svg,
             r#"<clipPath id="plot-area"><rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}"/></clipPath>"#,
@@ -122,16 +223,11 @@ impl LinePlot {
             frame.right - frame.left,
             frame.bottom - frame.top
         );
-        let mut legend = Vec::new();
-        for (k, s) in self.series.iter().enumerate() {
-            let color = s
-                .color
-                .clone()
-                .unwrap_or_else(|| PALETTE[k % 10].to_string());
-            series_svg(&mut svg, &frame, s, &color);
-            if !s.label.is_empty() {
-                legend.push((s.label.clone(), color, s.style));
-            }
+        for b in &self.bands {
+            band_svg(&mut svg, &frame, b);
+        }
+        for (s, color) in self.series.iter().zip(&colours) {
+            series_svg(&mut svg, &frame, s, color);
         }
         legend_svg(&mut svg, &frame, &legend);
         svg.push_str("</svg>\n");
@@ -139,7 +235,43 @@ impl LinePlot {
     }
 }
 
-/// One series inside the plot area's clip path: its polyline and/or markers in `color`.
+/// A band inside the plot area's clip path: the polygon along `hi` and back along `lo`, or a
+/// vertical bar with caps where it has a single point.
+fn band_svg(svg: &mut String, frame: &Frame, b: &Band) {
+    let pts: Vec<(f64, f64, f64)> = b
+        .finite_points()
+        .map(|&(x, lo, hi)| (frame.px(x), frame.py(lo), frame.py(hi)))
+        .collect();
+    let color = &b.color;
+    let _ = writeln!(svg, r#"<g clip-path="url(#plot-area)">"#);
+    match pts.as_slice() {
+        [] => {}
+        [(x, lo, hi)] => {
+            let _ = writeln!(
+                svg,
+                r#"<path class="band" d="M{:.2},{hi:.2}H{:.2}M{x:.2},{hi:.2}V{lo:.2}M{:.2},{lo:.2}H{:.2}" stroke="{color}" stroke-width="2" fill="none"/>"#,
+                x - 4.0,
+                x + 4.0,
+                x - 4.0,
+                x + 4.0
+            );
+        }
+        _ => {
+            let upper = pts.iter().map(|(x, _, hi)| format!("{x:.2},{hi:.2}"));
+            let lower = pts.iter().rev().map(|(x, lo, _)| format!("{x:.2},{lo:.2}"));
+            let ring: Vec<String> = upper.chain(lower).collect();
+            let _ = writeln!(
+                svg,
+                r#"<polygon class="band" points="{}" fill="{color}" fill-opacity="0.25" stroke="none"/>"#,
+                ring.join(" ")
+            );
+        }
+    }
+    let _ = writeln!(svg, "</g>");
+}
+
+/// One series inside the plot area's clip path: its polyline and/or markers in `color`; a line
+/// series of a single point is a marker (a polyline of one point draws nothing).
 fn series_svg(svg: &mut String, frame: &Frame, s: &Series, color: &str) {
     let pts: Vec<(f64, f64)> = s
         .points
@@ -151,7 +283,8 @@ fn series_svg(svg: &mut String, frame: &Frame, s: &Series, color: &str) {
         s.style,
         SeriesStyle::Line | SeriesStyle::DashedLine | SeriesStyle::LineAndMarkers
     );
-    let markers = matches!(s.style, SeriesStyle::Markers | SeriesStyle::LineAndMarkers);
+    let markers =
+        matches!(s.style, SeriesStyle::Markers | SeriesStyle::LineAndMarkers) || pts.len() == 1;
     let _ = writeln!(svg, r#"<g clip-path="url(#plot-area)">"#);
     if line && pts.len() >= 2 {
         let dash = if s.style == SeriesStyle::DashedLine {
@@ -167,45 +300,15 @@ fn series_svg(svg: &mut String, frame: &Frame, s: &Series, color: &str) {
         );
     }
     if markers {
+        let r = if pts.len() == 1 { 3.5 } else { 2.5 };
         for (x, y) in &pts {
             let _ = writeln!(
                 svg,
-                r#"<circle cx="{x:.2}" cy="{y:.2}" r="2.5" fill="{color}" fill-opacity="0.7"/>"#
+                r#"<circle cx="{x:.2}" cy="{y:.2}" r="{r}" fill="{color}" fill-opacity="0.7"/>"#
             );
         }
     }
     let _ = writeln!(svg, "</g>");
-}
-
-/// The legend, top-right inside the plotting area: a sample of each labelled series' style.
-fn legend_svg(svg: &mut String, frame: &Frame, legend: &[(String, String, SeriesStyle)]) {
-    for (k, (label, color, style)) in legend.iter().enumerate() {
-        let y = frame.top + 14.0 + 16.0 * k as f64;
-        let x = frame.right - 170.0;
-        let sample = match style {
-            SeriesStyle::Markers => {
-                format!(
-                    r#"<circle cx="{:.2}" cy="{y:.2}" r="3" fill="{color}"/>"#,
-                    x + 10.0
-                )
-            }
-            SeriesStyle::DashedLine => format!(
-                r#"<line x1="{x:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="{color}" stroke-width="1.5" stroke-dasharray="6,4"/>"#,
-                x + 20.0
-            ),
-            _ => format!(
-                r#"<line x1="{x:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="{color}" stroke-width="1.5"/>"#,
-                x + 20.0
-            ),
-        };
-        let _ = writeln!(
-            svg,
-            r#"{sample}<text x="{:.2}" y="{:.2}" font-size="11">{}</text>"#,
-            x + 26.0,
-            y + 4.0,
-            escape(label)
-        );
-    }
 }
 
 /// A heat map: `values[j * nx + i]` is the value of the cell between x_edges[i..=i+1] and
@@ -250,16 +353,16 @@ impl HeatMap {
             ));
         }
         let (vmin, vmax) = self.value_range();
-        // Reserve room on the right for the colour bar.
-        let bar_room = 80.0;
+        let bar_room = colour_bar_room((vmin, vmax));
         let frame = Frame::new(
             self.width_px - bar_room,
             self.height_px,
             (self.x_edges[0], self.x_edges[nx]),
             (self.y_edges[0], self.y_edges[ny]),
+            &self.title,
+            bar_room,
         );
-        let mut svg =
-            frame.open_with_width(self.width_px, &self.title, &self.x_label, &self.y_label);
+        let mut svg = frame.open(&self.x_label, &self.y_label);
         for j in 0..ny {
             for i in 0..nx {
                 let v = self.values[j * nx + i];
@@ -304,6 +407,21 @@ impl HeatMap {
     }
 }
 
+/// Font size of the colour bar's tick labels (px).
+const BAR_TICK_PX: f64 = 10.0;
+
+/// Width right of the plotting area that the colour bar needs: gap, bar, its widest measured
+/// tick label and the rotated value label.
+fn colour_bar_room((vmin, vmax): (f64, f64)) -> f64 {
+    let ticks = nice_ticks(vmin, vmax, 5);
+    let step = tick_step(&ticks);
+    let widest = ticks
+        .iter()
+        .map(|t| text_width_px(&format_tick(*t, step), BAR_TICK_PX))
+        .fold(0.0, f64::max);
+    20.0 + 18.0 + widest + 8.0 + 16.0 + 4.0
+}
+
 /// The colour bar right of the plotting area with ticks over `(vmin, vmax)` and its label.
 fn colour_bar(svg: &mut String, frame: &Frame, (vmin, vmax): (f64, f64), value_label: &str) {
     let bx = frame.right + 20.0;
@@ -321,20 +439,22 @@ fn colour_bar(svg: &mut String, frame: &Frame, (vmin, vmax): (f64, f64), value_l
     }
     let ticks = nice_ticks(vmin, vmax, 5);
     let step = tick_step(&ticks);
+    let mut widest: f64 = 0.0;
     for t in ticks.iter().filter(|t| **t >= vmin && **t <= vmax) {
         let y = frame.bottom - (t - vmin) / (vmax - vmin) * (frame.bottom - frame.top);
+        let label = format_tick(*t, step);
+        widest = widest.max(text_width_px(&label, BAR_TICK_PX));
         let _ = writeln!(
             svg,
-            r#"<text x="{:.2}" y="{:.2}" font-size="10">{}</text>"#,
+            r#"<text x="{:.2}" y="{:.2}" font-size="{BAR_TICK_PX}">{label}</text>"#,
             bx + 18.0,
             y + 3.0,
-            format_tick(*t, step)
         );
     }
     let _ = writeln!(
         svg,
         r#"<text transform="translate({:.2},{:.2}) rotate(-90)" text-anchor="middle" font-size="12">{}</text>"#,
-        bx + 70.0,
+        bx + 18.0 + widest + 8.0 + 12.0,
         0.5 * (frame.top + frame.bottom),
         escape(value_label)
     );

@@ -122,11 +122,10 @@ pub fn parity_plot(summaries: &[RunSummary], scale: &str) -> LinePlot {
             (lo.min(v), hi.max(v))
         });
     if lo.is_finite() {
-        plot = plot.with_series(Series::new(
-            "y = x",
-            vec![(lo, lo), (hi, hi)],
-            SeriesStyle::DashedLine,
-        ));
+        plot = plot.with_series(
+            Series::new("y = x", vec![(lo, lo), (hi, hi)], SeriesStyle::DashedLine)
+                .with_color("#7f7f7f"),
+        );
     }
     for (table, label, color) in [
         ("5", "Table 5 (Plackett–Burman)", "#1f77b4"),

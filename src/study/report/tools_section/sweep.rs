@@ -9,7 +9,7 @@ use crate::engine::io::markdown_table;
 use crate::study::experiments::study::{ToolStudy, ToolSummary};
 use crate::study::experiments::wedge::WedgeRun;
 use crate::study::paper::tool_tables::{WedgeResistanceRow, fig10_wedge_resistance};
-use crate::study::plot::svg::{LinePlot, Series, SeriesStyle};
+use crate::study::plot::svg::{Band, LinePlot, Series, SeriesStyle};
 use crate::study::theory::wedge_balance::resistance_curve;
 
 /// The paper's Figure 10 resistances and its resistance at 40° (N; NaN if it has none).
@@ -197,6 +197,9 @@ fn model_points() -> Result<Vec<(f64, f64)>> {
     Ok(model_pts)
 }
 
+/// Colour of sandfish's mean and its band in the sweep plot.
+const PALETTE_BLUE: &str = "#1f77b4";
+
 /// `wedge_sweep.svg`: sandfish's mean and 95 % band, the paper's Figure 10 and the model.
 pub(super) fn sweep_plot(
     md: &mut String,
@@ -208,6 +211,7 @@ pub(super) fn sweep_plot(
     let ours = sweep_points(study, |s| s.normalised.mean);
     let lo = sweep_points(study, |s| s.normalised.mean - s.normalised.half_width);
     let hi = sweep_points(study, |s| s.normalised.mean + s.normalised.half_width);
+    let band: Vec<(f64, f64, f64)> = lo.iter().zip(&hi).map(|(l, h)| (l.0, l.1, h.1)).collect();
     let paper_pts: Vec<(f64, f64)> = paper10
         .iter()
         .map(|r| (r.wedge_angle_deg, r.resistance_n / paper40))
@@ -218,31 +222,27 @@ pub(super) fn sweep_plot(
         "included wedge angle α (°)",
         "R / R(40°)",
     )
-    .with_series(Series::new(
-        "sandfish (mean of seeds)",
-        ours,
-        SeriesStyle::LineAndMarkers,
-    ))
-    .with_series(Series::new(
-        "sandfish 95 % low",
-        lo,
-        SeriesStyle::DashedLine,
-    ))
-    .with_series(Series::new(
-        "sandfish 95 % high",
-        hi,
-        SeriesStyle::DashedLine,
-    ))
-    .with_series(Series::new(
-        "paper (Figure 10)",
-        paper_pts,
-        SeriesStyle::LineAndMarkers,
-    ))
-    .with_series(Series::new(
-        "eqs 6–10, face α/2, φ = atan 0.7, τs = G",
-        model_pts,
-        SeriesStyle::Line,
-    ));
+    .with_band(Band::new("sandfish 95 % interval", band, PALETTE_BLUE))
+    .with_series(
+        Series::new(
+            "sandfish (mean of seeds)",
+            ours,
+            SeriesStyle::LineAndMarkers,
+        )
+        .with_color(PALETTE_BLUE),
+    )
+    .with_series(
+        Series::new("paper (Figure 10)", paper_pts, SeriesStyle::LineAndMarkers)
+            .with_color("#ff7f0e"),
+    )
+    .with_series(
+        Series::new(
+            "eqs 6–10, face α/2, φ = atan 0.7, τs = G",
+            model_pts,
+            SeriesStyle::Line,
+        )
+        .with_color("#2ca02c"),
+    );
     files.push(("wedge_sweep.svg".into(), plot.to_svg()));
     md.push_str(
         "Plot: `wedge_sweep.svg` (with the analytic model of eqs 6–10, W/h normalised to 40°).\n\n",
