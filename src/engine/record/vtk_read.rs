@@ -180,8 +180,8 @@ fn finish(
     Ok(ParticlePoints { positions, radii_m })
 }
 
-/// XML UnstructuredGrid or PolyData with `format="appended"` arrays in a raw `AppendedData` block, little-endian,
-/// `header_type="UInt64"` (what [`super::vtu`] writes).
+/// XML UnstructuredGrid or PolyData with `format="appended"` arrays in a raw `AppendedData`
+/// block, little-endian, `header_type="UInt64"` (what [`super::vtu`] writes).
 pub fn parse_vtu(source: &str, bytes: &[u8]) -> Result<ParticlePoints> {
     let err = |m: &str| format_error(source, m);
     let marker = b"<AppendedData encoding=\"raw\">";

@@ -17,7 +17,8 @@ use nalgebra::Vector3;
 use std::fmt::Write;
 
 /// Binary `.vtu` of a particle snapshot at `time_s`: points at the centres, one vertex cell per
-/// particle, and point data `radius_m` followed by `arrays`. `Err` as [`super::vtk::particles_vtk`].
+/// particle, and point data `radius_m` followed by `arrays`. `Err` as
+/// [`super::vtk::particles_vtk`].
 pub fn particles_vtu(
     time_s: f64,
     positions: &[Vector3<f64>],
