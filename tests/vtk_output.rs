@@ -447,3 +447,63 @@ fn the_default_format_leaves_the_scenario_hash_unchanged() {
     assert_eq!(scenario(Some("ascii")).hash(), scenario(None).hash());
     assert_ne!(scenario(Some("binary")).hash(), scenario(None).hash());
 }
+
+/// `sandfish run` on a scenario whose spheres are a fixed 40° cone writes a `pile.csv` and
+/// snapshots that `sandfish repose-angle` measures exactly as the cone's own pile file.
+#[test]
+fn repose_angle_measures_what_run_writes() {
+    let dir = scratch_dir("run-pile");
+    std::fs::create_dir_all(&dir).unwrap();
+    let pile = synthetic_cone_pile(40.0, 0.03, (0.0, 0.0), 9).unwrap();
+    let mut toml = String::from(
+        "name = \"cone\"\n[world]\ngravity_m_s2 = [0.0, 0.0, 0.0]\n\
+         domain_min_m = [-0.05, -0.05, -0.01]\ndomain_max_m = [0.05, 0.05, 0.05]\n\
+         [time_step]\nseconds = 1.0e-6\n[run]\nsteps = 10\n\
+         [[materials]]\nname = \"soil\"\nshear_modulus_pa = 20.0e6\npoisson_ratio = 0.4\n\
+         density_kg_m3 = 2100.0\n[[interactions]]\nmaterials = [\"soil\", \"soil\"]\n\
+         restitution = 0.2\nstatic_friction = 0.5\nrolling_friction = 0.1\n\
+         [output]\nvtk_interval_s = 5.0e-6\n",
+    );
+    for p in &pile {
+        let x = p.position_m;
+        toml.push_str(&format!(
+            "[[particles]]\nmaterial = \"soil\"\nradius_m = {:e}\nposition_m = [{:e}, {:e}, {:e}]\nfixed = true\n",
+            p.radius_m, x.x, x.y, x.z
+        ));
+    }
+    let scenario = dir.join("cone.toml");
+    std::fs::write(&scenario, toml).unwrap();
+    let csv = dir.join("cone.csv");
+    std::fs::write(&csv, pile_csv(&pile)).unwrap();
+    let sandfish = |args: &[&std::ffi::OsStr]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_sandfish"))
+            .args(args)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(
+            out.status.success(),
+            "{stdout}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        stdout.lines().skip(1).collect::<Vec<_>>().join("\n")
+    };
+    let out = dir.join("out");
+    sandfish(&[
+        "run".as_ref(),
+        scenario.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    let expected = sandfish(&["repose-angle".as_ref(), csv.as_os_str()]);
+    assert!(expected.contains("Angle of repose"), "{expected}");
+    for file in [PILE_FILE, "particles_000001.vtk"] {
+        let path = out.join(file);
+        assert_eq!(
+            sandfish(&["repose-angle".as_ref(), path.as_os_str()]),
+            expected,
+            "{file}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
