@@ -115,7 +115,12 @@ impl<'a> Run<'a> {
             )?),
             None => None,
         };
-        let snapshots = Snapshots::open(out, scenario, world.walls().len(), progress.vtk_written);
+        let snapshots = Snapshots::open(
+            out,
+            scenario,
+            !world.walls().is_empty(),
+            progress.vtk_written,
+        );
         Ok(Run {
             scenario,
             out,

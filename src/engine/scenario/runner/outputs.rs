@@ -39,10 +39,16 @@ pub(super) struct Snapshots {
 }
 
 impl Snapshots {
-    /// The series of `scenario` in `out`, holding the first `written` frames (a resumed run):
-    /// frame k was written at step (k + 1)·n of the VTK cadence n, at the time the world's clock
-    /// reads there (the step added that many times, as `World::step` does).
-    pub(super) fn open(out: &Path, scenario: &Scenario, walls: usize, written: u64) -> Snapshots {
+    /// The series of `scenario` in `out` (with wall files if `has_walls`), holding the first
+    /// `written` frames (a resumed run): frame k was written at step (k + 1)·n of the VTK
+    /// cadence n, at the time the world's clock reads there (the step added that many times, as
+    /// `World::step` does).
+    pub(super) fn open(
+        out: &Path,
+        scenario: &Scenario,
+        has_walls: bool,
+        written: u64,
+    ) -> Snapshots {
         let format = scenario.file().output.vtk_format;
         let mut s = Snapshots {
             out: out.to_path_buf(),
@@ -59,7 +65,7 @@ impl Snapshots {
             for _ in 0..n {
                 time += dt;
             }
-            s.push_entries(k, time, walls > 0);
+            s.push_entries(k, time, has_walls);
         }
         s
     }
