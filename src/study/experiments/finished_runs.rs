@@ -9,7 +9,7 @@
 //! Each finished simulation is one file in `DIR/runs/`, named by the FNV-1a hash of everything
 //! that determines it: a settled bed by its [`SoilBinSpec`] (Debug text, exact to the last bit of
 //! each f64), a tool run by its scenario's trajectory hash (bed grains, tool mesh, motion,
-//! materials, step) and the recording options of its [`ToolRunSpec`]. A changed input is a new
+//! materials, step) and the recording options of its tool-run spec. A changed input is a new
 //! name, never a stale result. A run the overlap guard stopped is kept too, with its message:
 //! it would stop again at the same step. Files are written atomically in the exact binary
 //! encoding of `engine::record::binary` with its layout fingerprint, so a record of another
@@ -17,12 +17,9 @@
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::soil_bin::{SettledBed, SoilBinSpec};
-use super::tool_run::{ToolRunRecord, ToolRunSpec};
-use crate::engine::geometry::TriangleMesh;
 use crate::engine::io::write_atomically;
 use crate::engine::record::binary;
 use crate::engine::record::hash::fnv1a_64;
@@ -36,21 +33,6 @@ const MAGIC: &[u8; 16] = b"sandfish-run-v1\n";
 #[derive(Debug, Clone, PartialEq)]
 pub struct FinishedRuns {
     dir: PathBuf,
-}
-
-/// What a tool run recorded, without the start mesh (which its spec regenerates).
-#[derive(Serialize, Deserialize)]
-struct ToolRunFields {
-    time_s: Vec<f64>,
-    force_n: Vec<Vector3<f64>>,
-    triangle_force_sum: Vec<Vector3<f64>>,
-    triangle_samples: u64,
-    triangle_forces: Vec<Vec<Vector3<f64>>>,
-    triangle_times_s: Vec<f64>,
-    removed_grains: usize,
-    grains: usize,
-    steps: u64,
-    time_step_s: f64,
 }
 
 /// A finished simulation: its result, or the message of the guard that stopped it.
@@ -84,37 +66,30 @@ impl FinishedRuns {
         Ok(bed)
     }
 
-    /// The tool run of scenario hash `scenario_hash` recorded by `spec`: read if this folder
-    /// holds it, else `run()` and kept. `start_mesh` completes a record read back.
-    pub fn tool_run(
+    /// The finished simulation of kind `kind` keyed `key` (the hash of everything that
+    /// determines it): read if this folder holds it, else `run()` and kept. A stop by a
+    /// runtime guard ([`SandfishError::Simulation`]) is kept and returned as that stop.
+    pub fn simulation<T: Serialize + for<'de> Deserialize<'de>>(
         &self,
-        scenario_hash: u64,
-        spec: &ToolRunSpec,
-        start_mesh: &TriangleMesh,
-        run: impl FnOnce() -> Result<ToolRunRecord>,
-    ) -> Result<ToolRunRecord> {
-        let recording = format!(
-            "{} {:?} {:?} {} {}",
-            scenario_hash,
-            spec.duration_s,
-            spec.window_s,
-            spec.triangle_every,
-            spec.keep_triangle_rows
-        );
-        let path = self.path("tool", fnv1a_64(recording.as_bytes()), "bin");
-        if let Some(outcome) = read_outcome::<ToolRunFields>(&path)? {
+        kind: &str,
+        key: u64,
+        run: impl FnOnce() -> Result<T>,
+    ) -> Result<T> {
+        let path = self.path(kind, key, "bin");
+        if let Some(outcome) = read_outcome::<T>(&path)? {
             return match outcome {
-                Outcome::Finished(f) => Ok(record_of(f, start_mesh.clone())),
+                Outcome::Finished(value) => Ok(value),
                 Outcome::Stopped(message) => Err(SandfishError::Simulation { message }),
             };
         }
         let result = run();
-        let outcome = match &result {
-            Ok(rec) => Outcome::Finished(fields_of(rec)),
-            Err(SandfishError::Simulation { message }) => Outcome::Stopped(message.clone()),
-            Err(_) => return result,
-        };
-        self.write_outcome(&path, &outcome)?;
+        match &result {
+            Ok(value) => self.write_outcome(&path, &Outcome::Finished(value))?,
+            Err(SandfishError::Simulation { message }) => {
+                self.write_outcome(&path, &Outcome::<T>::Stopped(message.clone()))?
+            }
+            Err(_) => {}
+        }
         result
     }
 
@@ -183,35 +158,4 @@ fn read_outcome<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<Option<Outc
         Ok((outcome, read_layout)) if read_layout == layout => Some(outcome),
         _ => None,
     })
-}
-
-fn fields_of(rec: &ToolRunRecord) -> ToolRunFields {
-    ToolRunFields {
-        time_s: rec.time_s.clone(),
-        force_n: rec.force_n.clone(),
-        triangle_force_sum: rec.triangle_force_sum.clone(),
-        triangle_samples: rec.triangle_samples,
-        triangle_forces: rec.triangle_forces.clone(),
-        triangle_times_s: rec.triangle_times_s.clone(),
-        removed_grains: rec.removed_grains,
-        grains: rec.grains,
-        steps: rec.steps,
-        time_step_s: rec.time_step_s,
-    }
-}
-
-fn record_of(f: ToolRunFields, start_mesh: TriangleMesh) -> ToolRunRecord {
-    ToolRunRecord {
-        time_s: f.time_s,
-        force_n: f.force_n,
-        triangle_force_sum: f.triangle_force_sum,
-        triangle_samples: f.triangle_samples,
-        triangle_forces: f.triangle_forces,
-        triangle_times_s: f.triangle_times_s,
-        start_mesh,
-        removed_grains: f.removed_grains,
-        grains: f.grains,
-        steps: f.steps,
-        time_step_s: f.time_step_s,
-    }
 }

@@ -6,6 +6,7 @@
 //! every step.
 
 use nalgebra::{Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 use super::finished_runs::FinishedRuns;
@@ -14,6 +15,7 @@ use super::soil_bin_pour::{arr, bin_file};
 use crate::engine::geometry::TriangleMesh;
 use crate::engine::geometry::mesh_wall::MeshWall;
 use crate::engine::geometry::motion::Motion;
+use crate::engine::record::hash::fnv1a_64;
 use crate::engine::record::vtk::{DataArray, particles_vtk, triangle_mesh_vtk, write_vtk};
 use crate::engine::scenario::Scenario;
 use crate::engine::scenario::schema::{
@@ -273,9 +275,69 @@ pub fn run_tool(
             progress,
         )
     };
-    match &spec.finished {
-        Some(store) => store.tool_run(scenario.hash(), spec, &start_mesh, run),
-        None => run(),
+    let Some(store) = &spec.finished else {
+        return run();
+    };
+    let recording = format!(
+        "{:016x} {:?} {:?} {} {}",
+        scenario.hash(),
+        spec.duration_s,
+        spec.window_s,
+        spec.triangle_every,
+        spec.keep_triangle_rows
+    );
+    let key = fnv1a_64(recording.as_bytes());
+    store
+        .simulation("tool", key, || run().map(RecordedFields::of))
+        .map(|fields| fields.with_start_mesh(start_mesh.clone()))
+}
+
+/// What a tool run recorded, without the start mesh (which its spec regenerates): the part a
+/// [`FinishedRuns`] folder keeps.
+#[derive(Serialize, Deserialize)]
+struct RecordedFields {
+    time_s: Vec<f64>,
+    force_n: Vec<Vector3<f64>>,
+    triangle_force_sum: Vec<Vector3<f64>>,
+    triangle_samples: u64,
+    triangle_forces: Vec<Vec<Vector3<f64>>>,
+    triangle_times_s: Vec<f64>,
+    removed_grains: usize,
+    grains: usize,
+    steps: u64,
+    time_step_s: f64,
+}
+
+impl RecordedFields {
+    fn of(rec: ToolRunRecord) -> RecordedFields {
+        RecordedFields {
+            time_s: rec.time_s,
+            force_n: rec.force_n,
+            triangle_force_sum: rec.triangle_force_sum,
+            triangle_samples: rec.triangle_samples,
+            triangle_forces: rec.triangle_forces,
+            triangle_times_s: rec.triangle_times_s,
+            removed_grains: rec.removed_grains,
+            grains: rec.grains,
+            steps: rec.steps,
+            time_step_s: rec.time_step_s,
+        }
+    }
+
+    fn with_start_mesh(self, start_mesh: TriangleMesh) -> ToolRunRecord {
+        ToolRunRecord {
+            time_s: self.time_s,
+            force_n: self.force_n,
+            triangle_force_sum: self.triangle_force_sum,
+            triangle_samples: self.triangle_samples,
+            triangle_forces: self.triangle_forces,
+            triangle_times_s: self.triangle_times_s,
+            start_mesh,
+            removed_grains: self.removed_grains,
+            grains: self.grains,
+            steps: self.steps,
+            time_step_s: self.time_step_s,
+        }
     }
 }
 
