@@ -2,8 +2,9 @@
 
 mod cli;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use sandfish::Result;
+use sandfish::engine::interrupt;
 use std::process::ExitCode;
 
 /// sandfish — a serial, deterministic DEM reference for soil calibration and tools in soil.
@@ -19,8 +20,8 @@ enum Command {
     /// Reproduce every experiment of the paper at quick scale: writes DIR/report.md with each
     /// result beside the paper's value, plus the CSV and SVG files behind it.
     Reproduce {
-        /// Output folder (created if missing).
-        #[arg(long, default_value = "out")]
+        /// Output folder (created if missing; checked before any simulation).
+        #[arg(short, long, default_value = "out")]
         out: std::path::PathBuf,
     },
     /// Closed-form soil calculators (§3.2.1, eqs 3–4, texture) and the wedge force balance (§4.2).
@@ -77,9 +78,20 @@ fn exit_quietly_on_closed_stdout() {
     }));
 }
 
+/// The parsed command line. Every subcommand takes negative numbers as values
+/// (`--wet-g -5` reaches the range check instead of being read as a flag).
+fn parse_command_line() -> Cli {
+    fn allow_negative(cmd: clap::Command) -> clap::Command {
+        cmd.allow_negative_numbers(true)
+            .mut_subcommands(allow_negative)
+    }
+    let matches = allow_negative(Cli::command()).get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 fn main() -> ExitCode {
     exit_quietly_on_closed_stdout();
-    let outcome = match Cli::parse().command {
+    let outcome = match parse_command_line().command {
         Command::Reproduce { out } => run_reproduce(&out),
         Command::Soil(cmd) => cli::soil::run(cmd),
         Command::Rsm(cmd) => cli::rsm::run(cmd),
@@ -92,19 +104,24 @@ fn main() -> ExitCode {
         Command::Run(args) => cli::run::run(args),
         Command::Check(args) => cli::run::check(args),
     };
-    match outcome {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
+    if let Err(e) = &outcome {
+        eprintln!("error: {e}");
+    }
+    if interrupt::requested() {
+        // Interrupted (a run has written its checkpoint): 130, as a shell reports for SIGINT.
+        ExitCode::from(interrupt::INTERRUPTED_STATUS)
+    } else if outcome.is_ok() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
     }
 }
 
 fn run_reproduce(out: &std::path::Path) -> Result<()> {
+    sandfish::engine::io::prepare_output_folder("--out", out)?;
     let sections = sandfish::study::report::reproduce::reproduce(out)?;
     for section in &sections {
-        println!("## {}\n\n{}\n", section.title, section.markdown.trim_end());
+        print!("{}", cli::plain::section(&section.title, &section.markdown));
     }
     println!("report written to {}", out.join("report.md").display());
     Ok(())

@@ -50,12 +50,11 @@ fn measures_a_pile_file_and_writes_plot_and_profile() {
         "--vtk".as_ref(),
         vtk.as_os_str(),
     ]);
-    // The printed headline "Angle of repose: **52.xx°**": within 1° of the cone, as the library
+    // The printed headline "Angle of repose: 52.xx°": within 1° of the cone, as the library
     // test on the same kind of cone requires.
-    let angle: f64 = stdout
-        .split("**")
-        .nth(1)
-        .and_then(|a| a.trim_end_matches('°').parse().ok())
+    let angle: f64 = headline(&stdout)
+        .trim_end_matches('°')
+        .parse()
         .expect("headline angle");
     assert!((angle - 53.0).abs() < 1.0, "{stdout}");
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
@@ -76,7 +75,9 @@ fn measures_a_pile_file_and_writes_plot_and_profile() {
         "--sectors".as_ref(),
         "12".as_ref(),
     ]);
-    assert!(stdout.contains("| 11 |"), "{stdout}");
+    // Plain text on the terminal: the sector table as aligned columns, no markdown marks.
+    assert!(stdout.lines().any(|l| l.starts_with("11 ")), "{stdout}");
+    assert!(!stdout.contains('|') && !stdout.contains("**"), "{stdout}");
     let bad_axis = Command::new(env!("CARGO_BIN_EXE_sandfish"))
         .arg("repose-angle")
         .arg(&path)
@@ -175,12 +176,12 @@ fn read_rows(path: &std::path::Path) -> Vec<[f64; 4]> {
         .collect()
 }
 
-/// The headline angle "Angle of repose: **xx.xx°**" as printed.
+/// The headline angle "Angle of repose: xx.xx°" as printed.
 fn headline(stdout: &str) -> String {
     stdout
         .lines()
-        .find(|l| l.starts_with("Angle of repose:"))
-        .and_then(|l| l.split("**").nth(1))
+        .find_map(|l| l.strip_prefix("Angle of repose: "))
+        .and_then(|l| l.split_whitespace().next())
         .expect("headline angle")
         .to_string()
 }

@@ -255,8 +255,13 @@ fn cli_soil_subcommands_print_results_and_fail_on_bad_input() {
     assert!(text.contains("ISSS class: sandy loam") && text.contains("USDA class: silt"));
     let out = run(&["soil", "wedge", "--alpha-deg", "60", "--phi-deg", "35"]);
     assert!(!out.status.success(), "α + φ ≥ 90° must be an error");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("wedge_angle_rad + friction_angle_rad"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--alpha-deg + --phi-deg") && err.contains("95 degrees"),
+        "{err}"
+    );
     let out = run(&["soil", "moisture", "--wet-g", "400", "--dry-g", "500"]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("dry_mass_kg"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--dry-g") && err.contains("500 g"), "{err}");
 }

@@ -3,7 +3,9 @@
 
 pub mod bench;
 pub mod calibrate;
+pub mod checks;
 pub mod geometry;
+pub mod plain;
 pub mod repose;
 pub mod repose_run;
 pub mod rsm;

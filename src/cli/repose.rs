@@ -25,7 +25,7 @@ pub struct ReposeAngleArgs {
     /// Pile axis `X,Y` in metres (default: centroid of the footprint).
     #[arg(long, value_parser = parse_xy)]
     axis: Option<(f64, f64)>,
-    /// Write an SVG plot of the profile and the fitted lines.
+    /// Write an SVG plot of the profile and the fitted lines (a file path; its folder must exist).
     #[arg(long)]
     svg: Option<PathBuf>,
     /// Write the surface profile as CSV.
@@ -65,7 +65,7 @@ pub fn run(args: ReposeAngleArgs) -> Result<()> {
     };
     let m = measure_repose_angle(&particles, &options)?;
     println!("{} particles from {}", particles.len(), pile.display());
-    print!("{}", m.summary_markdown());
+    print!("{}", super::plain::to_plain(&m.summary_markdown()));
     if let Some(path) = &args.svg {
         write_atomically(path, m.profile_plot().to_svg().as_bytes())?;
         println!("profile plot: {}", path.display());

@@ -1,13 +1,15 @@
 //! `sandfish repose`: one lifting-cylinder repose simulation (docs/repose.md, "Simulation set-up").
 
+use super::checks::{as_flag, in_range, positive};
+use super::plain;
 use clap::Args;
-use sandfish::Result;
-use sandfish::engine::io::write_atomically;
-use sandfish::study::analysis::repose_angle::pile_csv;
+use sandfish::engine::io::{prepare_output_folder, write_atomically};
+use sandfish::study::analysis::repose_angle::{PileParticle, pile_csv};
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
 use sandfish::study::experiments::repose::{
     ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose,
 };
+use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
 
 /// Arguments of `repose`.
@@ -29,25 +31,26 @@ pub struct ReposeRunArgs {
     /// Packing seed [default: 1, or the --scenario file's seed].
     #[arg(long)]
     seed: Option<u64>,
-    /// Override the preset's coarse-graining factor k.
+    /// Override the preset's coarse-graining factor k (> 0).
     #[arg(long)]
     k: Option<f64>,
-    /// Override the preset's cylinder radius (mm).
+    /// Override the preset's cylinder radius (mm, > 0).
     #[arg(long)]
     radius_mm: Option<f64>,
-    /// Override the preset's fill height (mm).
+    /// Override the preset's fill height (mm, > 0).
     #[arg(long)]
     fill_mm: Option<f64>,
-    /// Override the preset's lift speed (m/s).
+    /// Override the preset's lift speed (m/s, > 0).
     #[arg(long)]
     lift_speed: Option<f64>,
-    /// Override the preset's time step as a fraction of the stability bound.
+    /// Override the preset's time step as a fraction of the stability bound, in (0, 1].
     #[arg(long)]
     dt_fraction: Option<f64>,
-    /// Output folder (optional): fill.csv (the settled fill before the lift) and pile.csv (the
-    /// final pile), both `x,y,z,radius` in m, pile.vtk, and, when the pile has an angle,
-    /// profile.csv and profile.svg.
-    #[arg(long)]
+    /// Output folder (optional; created if missing and checked before the simulation):
+    /// fill.csv (the settled fill before the lift) and pile.csv (the final pile), both
+    /// `x,y,z,radius` in m, pile.vtk, and, when the pile has an angle, profile.csv and
+    /// profile.svg.
+    #[arg(short, long)]
     out: Option<PathBuf>,
 }
 
@@ -61,51 +64,58 @@ fn parse_set(text: &str) -> Result<ReposeFactors> {
                 .map(|s| s.trim().parse::<f64>())
                 .collect::<std::result::Result<_, _>>()
                 .map_err(|_| {
-                    sandfish::SandfishError::invalid(
-                        "repose.set",
-                        text,
-                        "table9, centre or 10 numbers",
-                    )
+                    SandfishError::invalid("--set", text, "table9, centre or 10 numbers")
                 })?;
-            let arr: [f64; 10] = values.try_into().map_err(|_| {
-                sandfish::SandfishError::invalid("repose.set", text, "exactly 10 numbers A..K")
-            })?;
+            let arr: [f64; 10] = values
+                .try_into()
+                .map_err(|_| SandfishError::invalid("--set", text, "exactly 10 numbers A..K"))?;
             Ok(ReposeFactors::from_paper_columns(arr))
         }
     }
 }
 
-/// Run, print the summary, write the files.
+/// The preset of `--scale` or `--scenario` with the overrides applied, each checked in the unit
+/// of its flag.
+fn preset_with_overrides(args: &ReposeRunArgs, mut preset: ReposePreset) -> Result<ReposePreset> {
+    if let Some(k) = args.k {
+        preset.coarse_grain_k = positive("--k", k, "(coarse-graining factor)")?;
+    }
+    if let Some(r) = args.radius_mm {
+        preset.cylinder_radius_m = positive("--radius-mm", r, "mm")? * 1e-3;
+    }
+    if let Some(h) = args.fill_mm {
+        preset.fill_height_m = positive("--fill-mm", h, "mm")? * 1e-3;
+    }
+    if let Some(v) = args.lift_speed {
+        preset.lift_speed_m_s = positive("--lift-speed", v, "m/s")?;
+    }
+    if let Some(f) = args.dt_fraction {
+        let f = in_range("--dt-fraction", f, "of the stability bound", 0.0, 1.0, true)?;
+        preset.time_step = TimeStepRule::StabilityFraction(f);
+    }
+    Ok(preset)
+}
+
+/// Run, print the summary, write the files. Flags and the output folder are checked first.
 pub fn run(args: ReposeRunArgs) -> Result<()> {
     let base = match &args.scenario {
         Some(path) => ReposeExperiment::from_file(path)?,
         None => ReposeExperiment {
             description: String::new(),
-            preset: ReposePreset::by_name(&args.scale)?,
+            preset: ReposePreset::by_name(&args.scale).map_err(|e| as_flag("--scale", e))?,
             factors: ReposeFactors::table9(),
             seed: 1,
         },
     };
-    let mut preset = base.preset;
-    if let Some(k) = args.k {
-        preset.coarse_grain_k = k;
-    }
-    if let Some(r) = args.radius_mm {
-        preset.cylinder_radius_m = r * 1e-3;
-    }
-    if let Some(h) = args.fill_mm {
-        preset.fill_height_m = h * 1e-3;
-    }
-    if let Some(v) = args.lift_speed {
-        preset.lift_speed_m_s = v;
-    }
-    if let Some(f) = args.dt_fraction {
-        preset.time_step = TimeStepRule::StabilityFraction(f);
-    }
+    let preset = preset_with_overrides(&args, base.preset)?;
     let factors = match &args.set {
         Some(set) => parse_set(set)?,
         None => base.factors,
     };
+    if let Some(dir) = &args.out {
+        prepare_output_folder("--out", dir)?;
+    }
+    let fill_height_m = preset.fill_height_m;
     let run = ReposeRun {
         factors,
         preset,
@@ -114,7 +124,6 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
     let outcome = run_repose(&run)?;
     println!("{}", outcome.summary());
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).map_err(|e| sandfish::SandfishError::io(dir, e))?;
         write_atomically(
             &dir.join("fill.csv"),
             pile_csv(&outcome.settled_fill).as_bytes(),
@@ -125,8 +134,18 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
             outcome.pile_vtk("sandfish repose pile")?.as_bytes(),
         )?;
     }
-    let measurement = outcome.measurement.as_ref().map_err(Clone::clone)?;
-    println!("{}", measurement.summary_markdown());
+    let Ok(measurement) = &outcome.measurement else {
+        // The summary above gave the reason once; say what the pile looks like. A column that
+        // stood is a result (exit 0); a collapsed pile without an angle is a failure.
+        return match no_angle_note(&outcome.pile, fill_height_m) {
+            (true, note) => {
+                println!("{note}");
+                Ok(())
+            }
+            (false, note) => Err(SandfishError::Numerical { message: note }),
+        };
+    };
+    print!("{}", plain::to_plain(&measurement.summary_markdown()));
     if let Some(dir) = &args.out {
         write_atomically(
             &dir.join("profile.csv"),
@@ -139,4 +158,33 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
         println!("wrote {}", dir.display());
     }
     Ok(())
+}
+
+/// Fraction of the fill height above which a pile without an angle is a column that stood.
+const STANDING_FRACTION: f64 = 0.8;
+
+/// What a pile without a measurable angle is: a column that stood after the lift (its top still
+/// near the fill height; typical of strong cohesion, docs/investigations/repose-paper-model.md)
+/// or a pile too low or too sparse for the fit (`false`).
+fn no_angle_note(pile: &[PileParticle], fill_height_m: f64) -> (bool, String) {
+    let top_m = pile
+        .iter()
+        .map(|p| p.position_m.z + p.radius_m)
+        .fold(0.0, f64::max);
+    let stood = top_m >= STANDING_FRACTION * fill_height_m;
+    let note = if stood {
+        format!(
+            "the column stood: after the lift its top is {:.1} mm high, against a fill of {:.1} mm,              so there is no slope to measure (no angle of repose for this set)",
+            top_m * 1e3,
+            fill_height_m * 1e3
+        )
+    } else {
+        format!(
+            "the pile collapsed to {:.1} mm (fill {:.1} mm) but its surface gives no angle \
+             (see the reason above)",
+            top_m * 1e3,
+            fill_height_m * 1e3
+        )
+    };
+    (stood, note)
 }

@@ -2,28 +2,35 @@
 //! docs/running-long-simulations.md).
 
 use clap::Args;
-use sandfish::engine::scenario::Scenario;
-use sandfish::engine::scenario::runner::{CHECKPOINT_FILE, RunOptions, run_scenario};
+use sandfish::engine::interrupt;
+use sandfish::engine::scenario::runner::{
+    CHECKPOINT_FILE, RunOptions, prepare_run_folder, run_scenario,
+};
+use sandfish::engine::scenario::schema::ScenarioFile;
+use sandfish::engine::scenario::{Scenario, check_name};
 use sandfish::study::experiments::experiment_files::{
     ExperimentKind, ReposeExperiment, experiment_kind,
 };
 use sandfish::study::experiments::presets::ToolPreset;
 use sandfish::{Result, SandfishError};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Arguments of `sandfish run`.
 #[derive(Args)]
 pub struct RunArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output folder (default: out/NAME, NAME from the scenario).
-    #[arg(long)]
+    /// Output folder (default: out/NAME, NAME from the scenario). It must be empty or new unless
+    /// --resume or --force is given.
+    #[arg(short, long)]
     pub out: Option<PathBuf>,
     /// Continue from the checkpoint in the output folder.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "force")]
     pub resume: bool,
+    /// Start afresh in a folder that holds an earlier run: its files (.csv, .vtk, .vtp, .vtu,
+    /// .pvd, .bin, .md, .tmp) are removed first.
+    #[arg(long)]
+    pub force: bool,
     /// Stop (with a checkpoint) after this step instead of the scenario's last one.
     #[arg(long)]
     pub until_step: Option<u64>,
@@ -43,13 +50,28 @@ fn file_kind(path: &Path) -> Result<Option<ExperimentKind>> {
     experiment_kind(&text, &path.display().to_string())
 }
 
+/// The `name` of a scenario file, checked as a folder name, read without validating the rest
+/// (validation, with its fills, comes after the output folder is known to be usable).
+fn scenario_name(path: &Path) -> Result<String> {
+    let text = std::fs::read_to_string(path).map_err(|e| SandfishError::io(path, e))?;
+    let file: ScenarioFile = toml::from_str(&text).map_err(|e| SandfishError::Format {
+        path: path.display().to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    check_name(&file.name)?;
+    Ok(file.name)
+}
+
 /// How to run an experiment file, with its path in place of FILE.
 fn commands_for(kind: ExperimentKind, path: &Path) -> String {
     kind.commands().replace("FILE", &path.display().to_string())
 }
 
-/// Validate a world scenario or an experiment file and print its summary.
+/// Validate a world scenario or an experiment file and print its summary. A world scenario is
+/// validated as `run` validates it: its fills are made, its world is built and its first step
+/// taken, so what `run` would stop on at once is reported here. Ctrl-C stops a long fill.
 pub fn check(args: CheckArgs) -> Result<()> {
+    interrupt::install_handler()?;
     let path = &args.scenario;
     match file_kind(path)? {
         None => {
@@ -74,9 +96,11 @@ pub fn check(args: CheckArgs) -> Result<()> {
     Ok(())
 }
 
-/// Run a scenario; Ctrl-C writes a checkpoint and stops (resume with --resume). An experiment
-/// file is refused with the command that runs it (it has no world of its own to step).
+/// Run a scenario; Ctrl-C writes a checkpoint and stops (resume with --resume; exit status 130).
+/// Ctrl-C during the fills and the world's set-up stops them at once. An experiment file is
+/// refused with the command that runs it (it has no world of its own to step).
 pub fn run(args: RunArgs) -> Result<()> {
+    interrupt::install_handler()?;
     if let Some(kind) = file_kind(&args.scenario)? {
         return Err(SandfishError::invalid(
             "experiment",
@@ -89,24 +113,20 @@ pub fn run(args: RunArgs) -> Result<()> {
             ),
         ));
     }
+    // The folder is checked before the fills: a folder that cannot take the run fails at once.
+    let out_dir = match &args.out {
+        Some(dir) => dir.clone(),
+        None => PathBuf::from("out").join(scenario_name(&args.scenario)?),
+    };
+    prepare_run_folder("--out", &out_dir, args.resume, args.force)?;
     let scenario = Scenario::from_file(&args.scenario)?;
-    let out_dir = args
-        .out
-        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.file().name));
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&interrupt);
-    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)).map_err(|e| {
-        SandfishError::Simulation {
-            message: format!("cannot install the Ctrl-C handler: {e}"),
-        }
-    })?;
     print!("{}", scenario.summary());
     let options = RunOptions {
         out_dir: out_dir.clone(),
         resume: args.resume,
         stop_at_step: args.until_step,
     };
-    let outcome = run_scenario(&scenario, &options, &interrupt)?;
+    let outcome = run_scenario(&scenario, &options, interrupt::flag())?;
     println!(
         "step {} of {} (t = {} s), {} steps this run, {} particles removed by outflow",
         outcome.final_step,

@@ -1,13 +1,14 @@
 //! `sandfish soil ...`: the closed-form soil calculators and the wedge force balance.
 
+use super::checks::{in_range, positive};
 use clap::Subcommand;
-use sandfish::Result;
 use sandfish::study::paper::soil_tables::fig5c_particle_sizes;
 use sandfish::study::theory::soil::{
     ISSS_LIMITS, USDA_LIMITS, bulk_density_kg_m3, dry_basis_moisture_percent, isss_texture_class,
     texture_fractions_from_distribution, usda_texture_class,
 };
 use sandfish::study::theory::wedge_balance::{WedgeSoilInputs, wedge_force_balance};
+use sandfish::{Result, SandfishError};
 
 #[derive(Subcommand)]
 pub enum SoilCommand {
@@ -54,10 +55,13 @@ pub enum SoilCommand {
 pub fn run(cmd: SoilCommand) -> Result<()> {
     match cmd {
         SoilCommand::Moisture { wet_g, dry_g } => {
+            check_masses(wet_g, dry_g)?;
             let omega = dry_basis_moisture_percent(wet_g / 1000.0, dry_g / 1000.0)?;
             println!("dry-basis moisture content omega0 = {omega:.4} %");
         }
         SoilCommand::Density { mass_kg, volume_m3 } => {
+            positive("--mass-kg", mass_kg, "kg")?;
+            positive("--volume-m3", volume_m3, "m^3")?;
             let rho = bulk_density_kg_m3(mass_kg, volume_m3)?;
             println!("density rho = {rho:.3} kg/m^3");
         }
@@ -90,6 +94,7 @@ pub fn run(cmd: SoilCommand) -> Result<()> {
             shear_stress_pa,
             area_m2,
         } => {
+            check_wedge(alpha_deg, phi_deg, [weight_n, shear_stress_pa, area_m2])?;
             let inputs = WedgeSoilInputs::from_degrees(
                 alpha_deg,
                 phi_deg,
@@ -121,6 +126,55 @@ pub fn run(cmd: SoilCommand) -> Result<()> {
                 "work per unit lift height = {:.6} N (J/m)",
                 b.lifting_work_per_height_n
             );
+        }
+    }
+    Ok(())
+}
+
+/// `--wet-g` and `--dry-g` in grams: both > 0, the dry mass at most the wet one.
+fn check_masses(wet_g: f64, dry_g: f64) -> Result<()> {
+    positive("--wet-g", wet_g, "g")?;
+    positive("--dry-g", dry_g, "g")?;
+    if dry_g > wet_g {
+        return Err(SandfishError::invalid(
+            "--dry-g",
+            format!("{dry_g} g"),
+            format!("at most --wet-g ({wet_g} g): drying only removes water"),
+        ));
+    }
+    Ok(())
+}
+
+/// The wedge inputs in the units of their flags: α in (0, 90] degrees, φ in [0, 90) degrees,
+/// α + φ < 90 degrees, weight, stress and area finite and ≥ 0.
+fn check_wedge(alpha_deg: f64, phi_deg: f64, rest: [f64; 3]) -> Result<()> {
+    in_range("--alpha-deg", alpha_deg, "degrees", 0.0, 90.0, true)?;
+    if !(phi_deg.is_finite() && (0.0..90.0).contains(&phi_deg)) {
+        return Err(SandfishError::invalid(
+            "--phi-deg",
+            format!("{phi_deg} degrees"),
+            "in [0, 90) degrees",
+        ));
+    }
+    if alpha_deg + phi_deg >= 90.0 {
+        return Err(SandfishError::invalid(
+            "--alpha-deg + --phi-deg",
+            format!("{} degrees", alpha_deg + phi_deg),
+            "< 90 degrees, so that the slip angle beta = 90 - alpha - phi is positive \
+             (at or above it the wedge bulldozes the soil, which this balance does not describe)",
+        ));
+    }
+    for (flag, v, unit) in [
+        ("--weight-n", rest[0], "N"),
+        ("--shear-stress-pa", rest[1], "Pa"),
+        ("--area-m2", rest[2], "m^2"),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(SandfishError::invalid(
+                flag,
+                format!("{v} {unit}"),
+                format!("finite and >= 0 {unit}"),
+            ));
         }
     }
     Ok(())

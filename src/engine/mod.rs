@@ -8,7 +8,8 @@
 //! - [`factory`], [`rng`]: particles from a mass-based size distribution, placed without overlap.
 //! - [`timestep`]: Rayleigh and Hertz time scales and the stability bound on the step.
 //! - [`scenario`]: the one world description: TOML schema, validation, build, the run loop.
-//! - [`record`]: VTK snapshots and checkpoints (exact binary state); [`io`]: atomic writes, tables.
+//! - [`record`]: VTK snapshots and checkpoints (exact binary state); [`io`]: atomic writes, tables;
+//!   [`interrupt`]: the Ctrl-C flag long loops poll.
 //! - [`coarse_grain`]: size scaling and the parameter changes that keep a bed similar.
 //! - [`bench`]: the `World::step` benchmark on settled beds.
 
@@ -20,6 +21,7 @@ pub mod error;
 pub mod factory;
 pub mod geometry;
 pub mod integrator;
+pub mod interrupt;
 pub mod io;
 pub mod material;
 pub mod neighbour;

@@ -6,6 +6,7 @@ use super::counts::{FillTarget, class_counts};
 use super::packing::Packing;
 use super::region::Region;
 use super::size_distribution::SizeDistribution;
+use crate::engine::interrupt;
 use crate::engine::rng::Rng;
 use crate::{Result, SandfishError};
 
@@ -22,7 +23,8 @@ pub struct FillSpec {
 }
 
 /// Generate a packing for `spec` (step 2 of the factory docs). Deterministic: the same spec
-/// gives the same bits.
+/// gives the same bits. An interrupt (Ctrl-C, [`crate::engine::interrupt`]) stops the fill
+/// between two particles with an `Err`; polling the flag draws nothing from the random sequence.
 pub fn fill_region(spec: &FillSpec) -> Result<Packing> {
     spec.region.validate()?;
     if spec.max_attempts_per_particle == 0 {
@@ -58,6 +60,7 @@ pub fn fill_region(spec: &FillSpec) -> Result<Packing> {
     for &ci in &order {
         let r = 0.5 * classes[ci].diameter_m;
         for _ in 0..counts[ci] {
+            interrupt::check("the particle fill")?;
             let placed = (0..spec.max_attempts_per_particle).find_map(|_| {
                 let c = spec.region.sample_center(&mut rng, r);
                 (!grid.overlaps(&c, r, &packing.positions, &packing.radii_m)).then_some(c)
@@ -69,7 +72,8 @@ pub fn fill_region(spec: &FillSpec) -> Result<Packing> {
                     format!("{:?}", spec.target),
                     format!(
                         "a request the region can hold: placed {} of {} particles (solid fraction {:.3}) \
-                         before {} trial positions for a {} m sphere all overlapped",
+                         before {} trial positions for a {} m sphere all overlapped; a random fill \
+                         jams near a solid fraction of 0.30 (equal spheres) to 0.40 (mixed sizes)",
                         packing.positions.len(),
                         total,
                         phi,

@@ -13,24 +13,38 @@ use crate::engine::factory::{
 };
 use crate::engine::material::Material;
 use crate::engine::particles::SphereSpec;
+use crate::engine::walls::{Wall, WallShape};
 use crate::{Result, SandfishError};
 
 /// Largest number of particles one factory may generate.
 const MAX_FACTORY_PARTICLES: f64 = 1e8;
 
-/// Largest solid fraction of a fill: the densest packing of equal spheres, π/(3√2) = 0.7405
-/// (Kepler's conjecture, proved by Hales 2005), rounded down.
+/// Largest solid volume a fill may ask for, as a fraction of its region: the densest packing of
+/// equal spheres, π/(3√2) = 0.7405 (Kepler's conjecture, proved by Hales 2005), rounded down.
 const DENSEST_PACKING: f64 = 0.74;
 
+/// Largest `packing_fraction` a random sequential fill is asked for. The fill jams below it:
+/// measured with 10 000 trials per particle in a 38 × 38 × 39 mm box, equal 2 mm spheres reach
+/// 0.30 (0.307 at jamming) and the 1/2/3 mm sandy loam 0.40 (jamming near 0.38–0.385 when more is
+/// asked); the random-sequential-addition limit of equal spheres in an unbounded region is
+/// 0.384. Denser beds are made by letting a loose fill settle under gravity
+/// (`docs/scenario-format.md`, "Factories").
+pub const MAX_FILL_PACKING_FRACTION: f64 = 0.45;
+
 /// The spheres of every factory, in file order; `explicit` are the `[[particles]]` spheres
-/// the regions must keep clear of.
+/// the regions must keep clear of, `walls` the walls whose infinite planes they must lie inside.
+/// Every region is checked before the first fill starts.
 pub(super) fn factory_spheres(
     factories: &[FactoryEntry],
     materials: &Materials,
     domain: &(Vector3<f64>, Vector3<f64>),
     explicit: &[SphereSpec],
+    walls: &[Wall],
 ) -> Result<Vec<SphereSpec>> {
     let regions = validate_regions(factories, domain, explicit)?;
+    for (k, region) in regions.iter().enumerate() {
+        check_inside_planes(&format!("factories[{k}].region"), region, walls)?;
+    }
     let mut spheres = Vec::new();
     for (k, (f, region)) in factories.iter().zip(regions).enumerate() {
         let path = format!("factories[{k}]");
@@ -68,13 +82,41 @@ fn fill(
         seed: f.seed,
         max_attempts_per_particle: attempts as usize,
     })
-    .map_err(|e| at(path, e))?;
+    .map_err(|e| in_user_keys(path, f, e))?;
     let v = v3(f.velocity_m_s);
     Ok(packing
         .sphere_specs(material_index)
         .into_iter()
         .map(|s| s.with_velocity(v))
         .collect())
+}
+
+/// A fill error with the factory's internal field names replaced by the keys of the file: the
+/// target (`factories[k].packing_fraction`, `.count` or `.mass_kg`) with the value as written,
+/// and a size class by its `size_distribution` entry.
+fn in_user_keys(path: &str, f: &FactoryEntry, e: SandfishError) -> SandfishError {
+    let SandfishError::InvalidParameter {
+        field,
+        value,
+        allowed,
+    } = e
+    else {
+        return at(path, e);
+    };
+    let (key, value) = if field == "factory.target" {
+        match (f.count, f.mass_kg, f.packing_fraction) {
+            (Some(n), _, _) => ("count".to_string(), n.to_string()),
+            (_, Some(m), _) => ("mass_kg".to_string(), format!("{m} kg")),
+            (_, _, Some(phi)) => ("packing_fraction".to_string(), phi.to_string()),
+            _ => ("region".to_string(), value),
+        }
+    } else if let Some(class) = field.strip_prefix("factory.size_classes") {
+        let class = class.trim_end_matches(".diameter_m");
+        (format!("size_distribution.diameter_m{class}"), value)
+    } else {
+        (field.trim_start_matches("factory.").to_string(), value)
+    };
+    SandfishError::invalid(format!("{path}.{key}"), value, allowed)
 }
 
 /// The size distribution of the entry at `dpath`.
@@ -130,13 +172,16 @@ fn fill_target(path: &str, f: &FactoryEntry, material: &Material) -> Result<Fill
             total_kg: positive(&format!("{path}.mass_kg"), m)?,
             density_kg_m3: material.density_kg_m3,
         }),
-        (None, None, Some(phi)) if phi > 0.0 && phi < DENSEST_PACKING => {
+        (None, None, Some(phi)) if phi > 0.0 && phi <= MAX_FILL_PACKING_FRACTION => {
             Ok(FillTarget::PackingFraction(phi))
         }
         (None, None, Some(phi)) => Err(SandfishError::invalid(
             format!("{path}.packing_fraction"),
             phi,
-            "in (0, 0.74) (0.74: densest sphere packing)",
+            format!(
+                "in (0, {MAX_FILL_PACKING_FRACTION}]: a random fill jams near 0.30 (equal spheres) \
+                 to 0.40 (the 1/2/3 mm sandy loam); fill looser and let the bed settle under gravity"
+            ),
         )),
         _ => Err(SandfishError::invalid(
             path,
@@ -342,4 +387,61 @@ fn regions_intersect(a: &Region, b: &Region) -> bool {
 fn sphere_touches_region(x: &Vector3<f64>, r: f64, region: &Region) -> bool {
     let (lo, hi) = region.bounding_box();
     (0..3).all(|k| x[k] + r > lo[k] && x[k] - r < hi[k])
+}
+
+/// Refuses a region that reaches behind an infinite plane wall (a `plane` without
+/// `half_extent_m`) at its initial placement: particles placed there would start inside the
+/// wall and stop the run at its first step. Bounded planes and meshes are left to the first-step
+/// check of the world (`Scenario::new`).
+fn check_inside_planes(path: &str, region: &Region, walls: &[Wall]) -> Result<()> {
+    for (j, wall) in walls.iter().enumerate() {
+        let WallShape::Plane {
+            point,
+            normal,
+            bounds: None,
+        } = &wall.shape
+        else {
+            continue;
+        };
+        let depth = -lowest_height_above(region, point, normal);
+        let (lo, hi) = region.bounding_box();
+        let tolerance = 1e-9 * (hi - lo).norm();
+        if depth > tolerance {
+            return Err(SandfishError::invalid(
+                path,
+                format!(
+                    "reaches {depth:.4e} m behind geometry[{j}] (the plane through {:?} m with normal {:?})",
+                    point.as_slice(),
+                    normal.as_slice()
+                ),
+                "a region on the inner side of every plane wall (inside the walls)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The smallest signed distance (m) of a point of `region` from the plane through `point` with
+/// unit `normal` (negative: behind it).
+fn lowest_height_above(region: &Region, point: &Vector3<f64>, normal: &Vector3<f64>) -> f64 {
+    match *region {
+        Region::Box { min_m, max_m } => (0..8)
+            .map(|c| {
+                let corner = Vector3::new(
+                    if c & 1 == 0 { min_m.x } else { max_m.x },
+                    if c & 2 == 0 { min_m.y } else { max_m.y },
+                    if c & 4 == 0 { min_m.z } else { max_m.z },
+                );
+                (corner - point).dot(normal)
+            })
+            .fold(f64::INFINITY, f64::min),
+        Region::Cylinder {
+            base_center_m,
+            radius_m,
+            height_m,
+        } => {
+            (base_center_m - point).dot(normal) + (height_m * normal.z).min(0.0)
+                - radius_m * normal.xy().norm()
+        }
+    }
 }

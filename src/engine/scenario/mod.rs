@@ -19,6 +19,7 @@ mod fields;
 mod materials;
 mod outputs;
 mod particles;
+mod plausibility;
 pub mod runner;
 pub mod schema;
 mod summary;
@@ -91,7 +92,13 @@ impl Scenario {
         let materials = Materials::from_entries(&file.materials)?;
         let pairs = materials.pairs(&file.interactions)?;
         let mut spheres = particles::explicit_spheres(&file.particles, &materials, &domain)?;
-        let filled = factories::factory_spheres(&file.factories, &materials, &domain, &spheres)?;
+        plausibility::check_plausible(&file)?;
+        plausibility::check_initial_speeds(&file)?;
+        timing::check_max_impact_velocity(&file.time_step)?;
+        let mut stl_bytes = Vec::new();
+        let walls = walls::walls(&file.geometry, base_dir, &materials, &mut stl_bytes)?;
+        let filled =
+            factories::factory_spheres(&file.factories, &materials, &domain, &spheres, &walls)?;
         spheres.extend(filled);
         if spheres.is_empty() {
             return Err(SandfishError::invalid(
@@ -100,10 +107,7 @@ impl Scenario {
                 "at least one particle (from [[particles]] or [[factories]])",
             ));
         }
-        let mut stl_bytes = Vec::new();
-        let walls = walls::walls(&file.geometry, base_dir, &materials, &mut stl_bytes)?;
         materials.check_pairs_cover_contacts(&pairs, &spheres, &walls)?;
-        timing::check_max_impact_velocity(&file.time_step)?;
         outputs::check_guards(&file.guards)?;
         let rayleigh_time_step_s = timing::rayleigh_time_step_s(&spheres, &materials.materials);
         let time_step_s = timing::time_step_s(&file.time_step, rayleigh_time_step_s)?;
@@ -122,8 +126,10 @@ impl Scenario {
             steps,
             hash,
         };
-        // Building checks what only the world knows, e.g. the time-step stability bound.
-        scenario.build_world()?;
+        // Building checks what only the world knows, e.g. the time-step stability bound; the
+        // first step what a run would die on at once (a particle inside a wall, out of the domain).
+        crate::engine::interrupt::check("the scenario set-up")?;
+        scenario.check_first_step()?;
         Ok(scenario)
     }
 
@@ -177,12 +183,29 @@ impl Scenario {
     }
 }
 
-/// Refuses an empty name and a `[world]` with non-finite vectors or an empty domain box;
-/// returns the box.
-fn check_name_and_world(file: &ScenarioFile) -> Result<(Vector3<f64>, Vector3<f64>)> {
-    if file.name.trim().is_empty() {
+/// Refuses a scenario `name` that is empty or not a single folder name (a separator, `..`): the
+/// default output folder of a run is `out/NAME`.
+pub fn check_name(name: &str) -> Result<()> {
+    if name.trim().is_empty() {
         return Err(SandfishError::invalid("name", "\"\"", "a non-empty name"));
     }
+    if name.contains(NAME_FORBIDDEN) || name.contains("..") || name == "." {
+        return Err(SandfishError::invalid(
+            "name",
+            format!("\"{name}\""),
+            "a name without `/`, `\\`, `:` or `..`: it names the output folder out/NAME",
+        ));
+    }
+    Ok(())
+}
+
+/// Characters a scenario `name` may not hold: it names the default output folder `out/NAME`.
+const NAME_FORBIDDEN: [char; 3] = ['/', '\\', ':'];
+
+/// Refuses a bad name ([`check_name`]) and a `[world]` with non-finite vectors or an empty domain box;
+/// returns the box.
+fn check_name_and_world(file: &ScenarioFile) -> Result<(Vector3<f64>, Vector3<f64>)> {
+    check_name(&file.name)?;
     let w = &file.world;
     finite3("world.gravity_m_s2", w.gravity_m_s2)?;
     finite3("world.domain_min_m", w.domain_min_m)?;

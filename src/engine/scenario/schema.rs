@@ -440,6 +440,10 @@ pub struct GuardSection {
     /// Largest overlap as a fraction of the smaller radius before the run stops (0, 1].
     #[serde(default = "default_overlap")]
     pub max_overlap_fraction: f64,
+    /// Accept values outside the plausibility ranges (`docs/scenario-format.md`, "Plausibility
+    /// ranges"); the hard limits (finite, positive, stable step) still apply.
+    #[serde(default)]
+    pub allow_implausible_values: bool,
 }
 
 fn default_overlap() -> f64 {
@@ -450,6 +454,7 @@ impl Default for GuardSection {
     fn default() -> Self {
         GuardSection {
             max_overlap_fraction: default_overlap(),
+            allow_implausible_values: false,
         }
     }
 }

@@ -95,6 +95,7 @@ fn scenario_file(spec: &SoilBinSpec, model: &SoilModel) -> Result<ScenarioFile> 
         outflow: None,
         guards: GuardSection {
             max_overlap_fraction: POUR_MAX_OVERLAP_FRACTION,
+            ..GuardSection::default()
         },
         output: OutputSection::default(),
     })

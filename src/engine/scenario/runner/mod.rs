@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::{OutputSteps, Scenario};
+use crate::engine::io::prepare_output_folder;
 use crate::engine::record::checkpoint::{RunProgress, read_checkpoint, write_checkpoint};
 use crate::engine::world::World;
 use crate::{Result, SandfishError};
@@ -28,6 +29,54 @@ use series::Series;
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 /// Name of the force-series file in the output folder.
 pub const SERIES_FILE: &str = "series.csv";
+
+/// Extensions of the files a run writes (series, snapshots and their ParaView index, pile files,
+/// checkpoint, summary, temporary files): what `--force` clears from an output folder.
+pub const RUN_OUTPUT_EXTENSIONS: [&str; 8] =
+    ["csv", "vtk", "vtp", "vtu", "pvd", "bin", "md", "tmp"];
+
+/// Readies `out` for a run before any work: the folder exists (created if missing), is a folder
+/// and can be written ([`prepare_output_folder`]). Unless resuming, it must be empty: a folder
+/// that holds files is refused, or with `force` the files of an earlier run (extensions
+/// [`RUN_OUTPUT_EXTENSIONS`]) are removed first, so no stale snapshot of a longer earlier run
+/// stays beside the new series. `flag` names the option the folder came from.
+pub fn prepare_run_folder(flag: &str, out: &Path, resume: bool, force: bool) -> Result<()> {
+    prepare_output_folder(flag, out)?;
+    if resume {
+        return Ok(());
+    }
+    let entries: Vec<PathBuf> = std::fs::read_dir(out)
+        .map_err(|e| SandfishError::io(out, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    if entries.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        return Err(SandfishError::invalid(
+            flag,
+            format!(
+                "{} (holds {} entries, e.g. {})",
+                out.display(),
+                entries.len(),
+                entries[0].display()
+            ),
+            "an empty or new folder; continue the earlier run with --resume, clear its files with \
+             --force, or choose another folder",
+        ));
+    }
+    for path in entries.iter().filter(|p| p.is_file() && is_run_output(p)) {
+        std::fs::remove_file(path).map_err(|e| SandfishError::io(path, e))?;
+    }
+    Ok(())
+}
+
+/// Whether `path` has the extension of a file a run writes.
+fn is_run_output(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| RUN_OUTPUT_EXTENSIONS.contains(&e))
+}
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -213,6 +262,28 @@ impl<'a> Run<'a> {
         };
         write_summary(self.out, self.scenario, &outcome, &stop)?;
         Ok(outcome)
+    }
+}
+
+impl Scenario {
+    /// Builds the world and takes its first step, with the outflow boundary and the domain guard
+    /// of a run, on a world that is then dropped: what would stop a run at step 1 (a particle
+    /// inside a wall, an overlap above the guard, a particle leaving the domain) is refused
+    /// when the scenario is validated, so `sandfish check` reports it.
+    pub(super) fn check_first_step(&self) -> Result<()> {
+        let mut world = self.build_world()?;
+        let at_first_step = |e: SandfishError| SandfishError::Simulation {
+            message: format!(
+                "a run of this scenario would stop at its first step: {}",
+                e.to_string().trim_start_matches("simulation stopped: ")
+            ),
+        };
+        world.step().map_err(at_first_step)?;
+        if let Some(z) = self.outflow_z_min_m() {
+            world.remove_particles(|p, s| p.position[s].z < z);
+        }
+        let (lo, hi) = self.domain();
+        check_domain(&world, &lo, &hi).map_err(at_first_step)
     }
 }
 
