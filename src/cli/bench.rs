@@ -32,8 +32,9 @@ pub struct BenchArgs {
     /// Directory for LAMMPS data files of each bed as timed (bed_<N>_jkr_<on|off>.data).
     #[arg(long)]
     pub export_lammps: Option<std::path::PathBuf>,
-    /// Rolling-resistance form of the timed beds, as in experiment files: constraint,
-    /// explicit_torque, relative_spin, rvd, relative_spin_spring, rvd_spring or liggghts_epsd2.
+    /// Rolling-resistance form of the timed beds: constraint, explicit-torque, relative-spin,
+    /// rvd, relative-spin-spring, rvd-spring or liggghts-epsd2 (the forms of experiment files,
+    /// hyphenated).
     #[arg(long, default_value = "constraint")]
     pub rolling: String,
     /// Twisting resistance of the timed beds: none or marshall.
@@ -41,20 +42,22 @@ pub struct BenchArgs {
     pub twisting: String,
 }
 
-/// The value of a `snake_case` enum named `value` on the command line, or an error naming `flag`
-/// and the `allowed` names.
+/// The value of a `snake_case` enum named `value` on the command line, spelt with hyphens as
+/// every command-line value is (`relative-spin`; the file spelling `relative_spin` is read too),
+/// or an error naming `flag` and the `allowed` names.
 fn parse_name<T: serde::de::DeserializeOwned>(
     flag: &str,
     value: &str,
     allowed: &str,
 ) -> sandfish::Result<T> {
     use serde::de::IntoDeserializer;
+    let snake = value.replace('-', "_");
     let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
-        value.into_deserializer();
+        snake.as_str().into_deserializer();
     T::deserialize(name).map_err(|_| sandfish::SandfishError::invalid(flag, value, allowed))
 }
 
-/// Run the benchmark and print one markdown row per case.
+/// Run the benchmark and print one row of plain columns per case.
 pub fn run(args: BenchArgs) -> sandfish::Result<()> {
     use sandfish::engine::bench::{BenchConfig, run_bench, target_us};
     let jkr = match args.jkr.as_str() {
@@ -72,8 +75,8 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
     let rolling = parse_name(
         "--rolling",
         &args.rolling,
-        "constraint, explicit_torque, relative_spin, rvd, relative_spin_spring, rvd_spring or \
-         liggghts_epsd2",
+        "constraint, explicit-torque, relative-spin, rvd, relative-spin-spring, rvd-spring or \
+         liggghts-epsd2",
     )?;
     let twisting = parse_name("--twisting", &args.twisting, "none or marshall")?;
     let config = BenchConfig {
@@ -94,11 +97,37 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
         "rolling resistance: {}, twisting resistance: {}",
         args.rolling, args.twisting
     );
+    let header = [
+        "N",
+        "JKR",
+        "us/particle-step (CPU)",
+        "target",
+        "wall-clock us",
+        "contacts/particle",
+        "wall contacts/particle",
+        "candidates/particle",
+        "steps/rebuild",
+        "dt (s)",
+        "settle steps",
+    ];
+    // Plain columns, each as wide as its header (at least 10), printed as each case finishes.
+    let widths: Vec<usize> = header
+        .iter()
+        .map(|h| h.len().max(if *h == "target" { 14 } else { 10 }))
+        .collect();
+    let line = |cells: &[String]| {
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, &w)| format!("{c:<w$}"))
+            .collect();
+        padded.join("  ").trim_end().to_string()
+    };
+    println!("{}", line(&header.map(String::from)));
     println!(
-        "| N | JKR | µs/particle-step (CPU) | target | wall-clock µs | contacts/particle | \
-         wall contacts/particle | candidates/particle | steps/rebuild | dt (s) | settle steps |"
+        "{}",
+        line(&widths.iter().map(|&w| "-".repeat(w)).collect::<Vec<_>>())
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     run_bench(&config, |r| {
         let target = target_us(r.jkr);
         let verdict = if r.us_per_particle_step <= target {
@@ -107,17 +136,20 @@ pub fn run(args: BenchArgs) -> sandfish::Result<()> {
             "MISSED"
         };
         println!(
-            "| {} | {} | {:.3} | ≤ {target} ({verdict}) | {:.3} | {:.2} | {:.3} | {:.2} | {:.1} | {:.3e} | {} |",
-            r.particles,
-            if r.jkr { "on" } else { "off" },
-            r.us_per_particle_step,
-            r.wall_us_per_particle_step,
-            r.contacts_per_particle,
-            r.wall_contacts_per_particle,
-            r.candidates_per_particle,
-            r.steps_per_rebuild,
-            r.time_step,
-            r.settle_steps
+            "{}",
+            line(&[
+                r.particles.to_string(),
+                (if r.jkr { "on" } else { "off" }).to_string(),
+                format!("{:.3}", r.us_per_particle_step),
+                format!("<= {target} ({verdict})"),
+                format!("{:.3}", r.wall_us_per_particle_step),
+                format!("{:.2}", r.contacts_per_particle),
+                format!("{:.3}", r.wall_contacts_per_particle),
+                format!("{:.2}", r.candidates_per_particle),
+                format!("{:.1}", r.steps_per_rebuild),
+                format!("{:.3e}", r.time_step),
+                r.settle_steps.to_string(),
+            ])
         );
     })?;
     Ok(())

@@ -1,8 +1,9 @@
 //! `sandfish calibrate --design paper`: the paper's 46 calibration runs through sandfish's
 //! repose test, compared with the paper's angles, and the paper's analysis re-done.
 
+use super::checks::as_flag;
 use clap::Args;
-use sandfish::engine::io::write_atomically;
+use sandfish::engine::io::{prepare_output_folder, write_atomically};
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
 use sandfish::study::experiments::repose::ReposePreset;
 use sandfish::study::repose_design::calibrate::{CalibrateOutcome, calibrate};
@@ -10,6 +11,7 @@ use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings,
 use sandfish::study::repose_design::reading::DesignReading;
 use sandfish::study::repose_design::results_table::{parity_plot, results_csv};
 use sandfish::study::repose_design::runner::RunnerOptions;
+use sandfish::study::repose_design::tasks::MAX_SEEDS;
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
 
@@ -40,11 +42,12 @@ pub struct CalibrateArgs {
     /// default all. The paper's analysis needs every run.
     #[arg(long, value_delimiter = ',')]
     runs: Option<Vec<String>>,
-    /// Output folder (runs/ holds one CSV per finished run; rerunning resumes).
-    #[arg(long, default_value = "calibrate-out")]
+    /// Output folder (created if missing, checked before any simulation; runs/ holds one CSV
+    /// per finished run; rerunning resumes).
+    #[arg(short, long, default_value = "out/calibrate")]
     out: PathBuf,
-    /// Simulations run at the same time (each one serial).
-    #[arg(long, default_value_t = 2)]
+    /// Simulations run at the same time (each one serial), ≥ 1.
+    #[arg(short, long, default_value_t = 2)]
     jobs: usize,
     /// Skip the verification run at the recalibrated 53° solution.
     #[arg(long, conflicts_with = "verify_seeds")]
@@ -68,15 +71,60 @@ pub struct CalibrateArgs {
     replicate_packings: String,
 }
 
-/// Run, write results.csv, parity.svg, summary.md; print the summary.
-pub fn run(args: CalibrateArgs) -> Result<()> {
+/// An error on a `calibrate.NAME` setting named by its flag `--NAME` (hyphenated).
+fn config_key_as_flag(e: SandfishError) -> SandfishError {
+    match e {
+        SandfishError::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } if field.starts_with("calibrate.") => SandfishError::InvalidParameter {
+            field: format!("--{}", field["calibrate.".len()..].replace('_', "-")),
+            value,
+            allowed,
+        },
+        other => other,
+    }
+}
+
+/// Refuses counts and factors outside their ranges, in the flags' terms, before any work.
+fn check_counts(args: &CalibrateArgs) -> Result<()> {
     if args.design != "paper" {
+        return Err(SandfishError::invalid("--design", &args.design, "paper"));
+    }
+    if args.jobs == 0 {
+        return Err(SandfishError::invalid("--jobs", 0, "at least 1"));
+    }
+    for (flag, n) in [
+        ("--seeds", Some(args.seeds)),
+        ("--verify-seeds", args.verify_seeds),
+    ] {
+        match n {
+            Some(n) if n > MAX_SEEDS || (n == 0 && flag == "--seeds") => {
+                let low = if flag == "--seeds" { 1 } else { 0 };
+                return Err(SandfishError::invalid(
+                    flag,
+                    n,
+                    format!("{low} ..= {MAX_SEEDS} packing seeds"),
+                ));
+            }
+            _ => {}
+        }
+    }
+    let f = args.surface_energy_factor;
+    if !(f.is_finite() && f >= 0.0) {
         return Err(SandfishError::invalid(
-            "calibrate.design",
-            &args.design,
-            "paper",
+            "--surface-energy-factor",
+            f,
+            "finite and >= 0 (a multiplier of K)",
         ));
     }
+    Ok(())
+}
+
+/// Run, write results.csv, parity.svg, summary.md; print the summary.
+pub fn run(args: CalibrateArgs) -> Result<()> {
+    check_counts(&args)?;
     let seed_subset = match args.seed_subset.as_str() {
         "all" => SeedSubset::All,
         "pb" => SeedSubset::PlackettBurmanAndTable9,
@@ -85,19 +133,22 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
     };
     let readings = vec![
         DesignReading::SurfaceEnergyScaled(args.surface_energy_factor),
-        DesignReading::friction_from_name(&args.friction_reading)?,
+        DesignReading::friction_from_name(&args.friction_reading)
+            .map_err(|e| as_flag("--friction-reading", e))?,
     ];
-    let replicate_packings = ReplicatePackings::from_name(&args.replicate_packings)?;
+    let replicate_packings = ReplicatePackings::from_name(&args.replicate_packings)
+        .map_err(|e| as_flag("--replicate-packings", e))?;
     let (preset, source) = match &args.scenario {
         Some(path) => (
             ReposeExperiment::from_file(path)?.preset,
             format!("--scenario {}", path.display()),
         ),
         None => (
-            ReposePreset::by_name(&args.scale)?,
+            ReposePreset::by_name(&args.scale).map_err(|e| as_flag("--scale", e))?,
             format!("--scale {}", args.scale),
         ),
     };
+    prepare_output_folder("--out", &args.out)?;
     let started = std::time::Instant::now();
     let outcome = calibrate(&CalibrateConfig {
         preset: preset.clone(),
@@ -116,7 +167,8 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         },
         readings,
         replicate_packings,
-    })?;
+    })
+    .map_err(config_key_as_flag)?;
     let md = summary_markdown(
         &args,
         &source,
@@ -135,7 +187,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
             .as_bytes(),
     )?;
     write_atomically(&args.out.join("summary.md"), md.as_bytes())?;
-    println!("{md}");
+    print!("{}", super::plain::to_plain(&md));
     Ok(())
 }
 

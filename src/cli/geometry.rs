@@ -19,8 +19,8 @@ pub enum GeometryCommand {
         /// Figure 11 variant of a serrated wedge (a–h).
         #[arg(long)]
         variant: Option<char>,
-        /// Output STL file.
-        #[arg(long)]
+        /// Output STL file (its folder must exist).
+        #[arg(short, long)]
         out: PathBuf,
         /// Length unit of the file: m, cm, mm or um.
         #[arg(long, default_value = "mm")]
