@@ -174,7 +174,8 @@ fn no_angle_note(pile: &[PileParticle], fill_height_m: f64) -> (bool, String) {
     let stood = top_m >= STANDING_FRACTION * fill_height_m;
     let note = if stood {
         format!(
-            "the column stood: after the lift its top is {:.1} mm high, against a fill of {:.1} mm,              so there is no slope to measure (no angle of repose for this set)",
+            "the column stood: after the lift its top is {:.1} mm high, against a fill of {:.1} mm, \
+             so there is no slope to measure (no angle of repose for this set)",
             top_m * 1e3,
             fill_height_m * 1e3
         )
