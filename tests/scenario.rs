@@ -514,18 +514,42 @@ fn particle_leaving_the_domain_stops_the_run() {
 #[test]
 fn runaway_overlap_stops_with_particle_step_and_overlap() {
     // Declaring 0.01 m/s as the largest impact speed loosens the stability bound to ~Rayleigh;
-    // at 20 m/s a step of 0.99 Rayleigh (3.4e-5 s) moves the sphere 0.68 mm, so it goes from a
-    // 0.32 mm gap to a 0.36 mm overlap (> 20 % of its 1 mm radius) in one step.
-    let text = with(
+    // a floor driven up at 20 m/s with a step of 0.99 Rayleigh (3.4e-5 s) moves 0.68 mm per
+    // step, so particle 0 goes from a 1 mm gap to a 0.32 mm gap at step 1 and a 0.36 mm
+    // overlap (> 20 % of its 1 mm radius) at step 2 (the fixed sphere is lifted out of reach).
+    // A particle started at 20 m/s instead is refused when the scenario is read: initial
+    // speeds may not exceed the declared impact speed.
+    let loose = with(
         "max_impact_velocity_m_s = 3.0",
         "max_impact_velocity_m_s = 0.01",
     )
-    .replace("rayleigh_fraction = 0.2", "rayleigh_fraction = 0.99")
-    .replace(
+    .replace("rayleigh_fraction = 0.2", "rayleigh_fraction = 0.99");
+    let thrown = loose.replace(
         "velocity_m_s = [0.0, 0.0, -0.1]",
         "velocity_m_s = [0.0, 0.0, -20.0]",
-    )
-    .replace("steps = 20", "steps = 400");
+    );
+    assert_names(
+        &err_of(&thrown),
+        &[
+            "particles[0].velocity_m_s",
+            "speed 20 m/s",
+            "max_impact_velocity_m_s = 0.01",
+        ],
+    );
+    let text = loose
+        .replace(
+            "velocity_m_s = [0.0, 0.0, -0.1]",
+            "velocity_m_s = [0.0, 0.0, 0.0]",
+        )
+        .replace(
+            "position_m = [0.005, 0.0, 0.002]",
+            "position_m = [0.005, 0.0, 0.004]",
+        )
+        .replace(
+            "velocity_m_s = [0.0, 0.0, 0.001] }",
+            "velocity_m_s = [0.0, 0.0, 20.0] }",
+        )
+        .replace("steps = 20", "steps = 400");
     let msg = run_to_end(&text, "overlap").unwrap_err().to_string();
     assert_names(
         &msg,

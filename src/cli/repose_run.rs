@@ -175,7 +175,7 @@ fn no_angle_note(pile: &[PileParticle], fill_height_m: f64) -> (bool, String) {
     let note = if stood {
         format!(
             "the column stood: after the lift its top is {:.1} mm high, against a fill of {:.1} mm, \
-             so there is no slope to measure (no angle of repose for this set)",
+             so there is no slope to measure: this set forms a standing column, not a pile",
             top_m * 1e3,
             fill_height_m * 1e3
         )
