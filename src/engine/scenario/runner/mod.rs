@@ -120,8 +120,19 @@ pub fn run_scenario(
     let last = options
         .stop_at_step
         .map_or(scenario.steps(), |s| s.min(scenario.steps()));
-    let failure = run.step_until(last, interrupt)?;
-    run.finish(failure)
+    let outcome = match run.step_until(last, interrupt) {
+        Ok(failure) => run.finish(failure),
+        Err(e) => {
+            drop(run);
+            Err(e)
+        }
+    };
+    if outcome.is_err() {
+        // An output that could not be written ends the run; the published `series.csv` (up to
+        // the last checkpoint) stays, its streaming copy goes.
+        let _ = std::fs::remove_file(options.out_dir.join(format!("{SERIES_FILE}.tmp")));
+    }
+    outcome
 }
 
 /// A run in progress: the world, what has been written so far and where.
