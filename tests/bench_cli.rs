@@ -20,7 +20,7 @@ fn refused(flag: &str, value: &str, named: &[&str]) {
 
 #[test]
 fn an_unknown_rolling_form_is_refused_with_the_flag_named() {
-    refused("--rolling", "spin", &["--rolling", "spin", "rvd_spring"]);
+    refused("--rolling", "spin", &["--rolling", "spin", "rvd-spring"]);
 }
 
 #[test]

@@ -75,6 +75,10 @@ fn enumerated_values_intervals_and_speeds_are_checked_first() {
             vec!["--angles", "40"],
         ),
         (
+            vec!["tools", "-o", o, "--angles", "-20,40"],
+            vec!["--angles", "-20 degrees"],
+        ),
+        (
             vec!["tools", "-o", o, "--angles", "40,95"],
             vec!["--angles", "95 degrees"],
         ),
@@ -246,4 +250,31 @@ fn repose_with_the_default_set_says_once_that_the_column_stood() {
     assert_eq!(all.matches("no angle").count(), 1, "{all}");
     assert_eq!(all.matches("cannot measure").count(), 1, "{all}");
     assert!(stdout.contains("the column stood"), "{stdout}");
+}
+
+#[test]
+fn negative_numbers_are_values() {
+    // A pile axis left of the origin: `--axis -0.001,0` is a value, not a flag.
+    let pile = Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "validation/investigations/repose_quick_rvd_spring_steady_angle_rest/bbd27_rerun/steady_angle_pile.csv",
+    );
+    let out = succeeds(&[
+        "repose-angle",
+        s(&pile),
+        "--axis",
+        "-0.001,0",
+        "--sectors",
+        "4",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("axis (-1.00, 0.00) mm"), "{stdout}");
+    let out = succeeds(&[
+        "repose-angle",
+        s(&pile),
+        "--floor-z",
+        "-0.001",
+        "--sectors",
+        "4",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("Angle of repose: "));
 }

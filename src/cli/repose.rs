@@ -23,7 +23,7 @@ pub struct ReposeAngleArgs {
     #[arg(long, default_value_t = 8)]
     sectors: usize,
     /// Pile axis `X,Y` in metres (default: centroid of the footprint).
-    #[arg(long, value_parser = parse_xy)]
+    #[arg(long, value_parser = parse_xy, allow_hyphen_values = true)]
     axis: Option<(f64, f64)>,
     /// Write an SVG plot of the profile and the fitted lines (a file path; its folder must exist).
     #[arg(long)]

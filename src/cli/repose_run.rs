@@ -26,7 +26,7 @@ pub struct ReposeRunArgs {
     /// Parameter set: `table9`, `centre` (Table 4 level 0) or ten comma-separated values
     /// A,B,C,D,E,F,G,H,J,K in the paper's units (C in MPa, K in J/m²) [default: table9, or the
     /// --scenario file's [factors]].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     set: Option<String>,
     /// Packing seed [default: 1, or the --scenario file's seed].
     #[arg(long)]

@@ -26,7 +26,7 @@ pub struct ToolsArgs {
     #[arg(short, long, default_value = "out/tools")]
     out: PathBuf,
     /// Wedge angles to sweep (degrees, must include 40); default: the preset's 20..90.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     angles: Option<Vec<f64>>,
     /// Serrated wedges to run (letters a–h, e.g. `be`; empty: none).
     #[arg(long, default_value = "abcdefgh")]
