@@ -1,7 +1,8 @@
 //! Bad and borderline scenario input through `sandfish check` and `sandfish run`: refusals before
 //! any fill name the key, an interrupted run exits with status 130 after its checkpoint, Ctrl-C
-//! stops a fill at once, a used output folder needs --resume or --force
-//! (docs/scenario-format.md, docs/running-long-simulations.md).
+//! stops a fill at once, a used output folder needs --resume or --force, and a run or stream
+//! stopped by an error leaves no temporary file (docs/scenario-format.md,
+//! docs/running-long-simulations.md).
 
 #[path = "support/cli.rs"]
 mod cli;
@@ -308,5 +309,26 @@ fn a_run_that_cannot_write_an_output_stops_and_leaves_no_temporary_file() {
         "{:?}",
         temporary_files(&dir)
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_unfinished_csv_stream_removes_its_temporary_file() {
+    use sandfish::engine::geometry::recording::{CsvStream, WALL_LOAD_HEADER};
+    let dir = scratch("csv-stream");
+    let path = dir.join("loads.csv");
+    let mut stream = CsvStream::create(&path, &WALL_LOAD_HEADER).unwrap();
+    stream.write_row(&[0.0; 7]).unwrap();
+    assert_eq!(
+        temporary_files(&dir).len(),
+        1,
+        "rows stream into a temporary file"
+    );
+    drop(stream);
+    assert!(temporary_files(&dir).is_empty() && !path.exists());
+    let mut stream = CsvStream::create(&path, &WALL_LOAD_HEADER).unwrap();
+    stream.write_row(&[1.0; 7]).unwrap();
+    stream.finish().unwrap();
+    assert!(temporary_files(&dir).is_empty() && path.is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }

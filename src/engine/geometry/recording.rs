@@ -61,12 +61,14 @@ impl WallLoad {
     }
 }
 
-/// Streams rows to `<path>` via a temporary file, renamed into place by [`CsvStream::finish`].
+/// Streams rows to `<path>` via a temporary file, renamed into place by [`CsvStream::finish`];
+/// a stream dropped unfinished (the run stopped with an error) removes its temporary file.
 #[derive(Debug)]
 pub struct CsvStream {
     path: PathBuf,
     tmp: PathBuf,
     out: std::io::BufWriter<std::fs::File>,
+    finished: bool,
 }
 
 impl CsvStream {
@@ -78,6 +80,7 @@ impl CsvStream {
             path: path.to_path_buf(),
             tmp,
             out: std::io::BufWriter::new(file),
+            finished: false,
         };
         s.write_line(&header.join(","))?;
         Ok(s)
@@ -103,8 +106,18 @@ impl CsvStream {
     pub fn finish(mut self) -> Result<()> {
         self.out
             .flush()
-            .map_err(|e| SandfishError::io(&self.tmp, e))?;
-        std::fs::rename(&self.tmp, &self.path).map_err(|e| SandfishError::io(&self.path, e))
+            .map_err(|e| SandfishError::io(&self.path, e))?;
+        std::fs::rename(&self.tmp, &self.path).map_err(|e| SandfishError::io(&self.path, e))?;
+        self.finished = true;
+        Ok(())
+    }
+}
+
+impl Drop for CsvStream {
+    fn drop(&mut self) {
+        if !self.finished {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
     }
 }
 
