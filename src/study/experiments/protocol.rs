@@ -143,7 +143,9 @@ mod tests {
             geometry: vec![GeometryEntry::Plane {
                 material: "steel".into(),
                 point_m: odd,
-                normal: [-0.0, -0.0, 1.0],
+                // Facing down, so the sphere at z = 0.5 m is in front of the plane at z = 1.26 m
+                // (validation takes the first step, which a sphere behind a plane fails).
+                normal: [-0.0, -0.0, -1.0],
                 half_extent_m: None,
                 u_axis: None,
                 motion: None,
@@ -163,6 +165,6 @@ mod tests {
             panic!("a plane");
         };
         assert_eq!(bits(point_m), bits(&odd));
-        assert_eq!(bits(normal), bits(&[-0.0, -0.0, 1.0]));
+        assert_eq!(bits(normal), bits(&[-0.0, -0.0, -1.0]));
     }
 }
