@@ -843,9 +843,14 @@ fn repose_files_choose_the_jkr_friction_load() {
     // Absent: F_JKR + 2F_c, the load of every recorded run without the key.
     let quick = ReposeExperiment::from_toml_str(REPOSE_QUICK_TOML, "t").unwrap();
     assert_eq!(quick.preset.jkr_friction_load, JkrFrictionLoad::Thornton);
+    let repulsive = ReposeExperiment::from_toml_str(&with("\"repulsive\""), "t").unwrap();
+    assert_eq!(
+        repulsive.preset.jkr_friction_load,
+        JkrFrictionLoad::Repulsive
+    );
     assert_error(
-        repose_err(&with("\"repulsive\"")),
-        &["jkr_friction_load", "repulsive"],
+        repose_err(&with("\"hertzian\"")),
+        &["jkr_friction_load", "hertzian"],
     );
 }
 

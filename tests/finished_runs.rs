@@ -166,3 +166,64 @@ fn an_interrupted_repose_run_continues_from_its_last_phase_bit_for_bit() {
     assert_eq!(resumed.steps, whole.steps);
     assert_eq!(resumed.settled_fill, whole.settled_fill);
 }
+
+#[test]
+fn clear_removes_every_kept_record() {
+    let dir = fresh_dir("clear");
+    let store = FinishedRuns::in_folder(&dir);
+    store.clear().unwrap();
+    let p = small_preset();
+    store
+        .bed(&p.bin, || settle_bed(&p.bin, &mut |_, _| {}))
+        .unwrap();
+    assert_eq!(records(&dir, "bed_").len(), 1);
+    store.clear().unwrap();
+    assert!(!dir.join("runs").exists());
+}
+
+/// `repose -o DIR` into a used folder is refused unless `--resume` (read back, same pile) or
+/// `--force`; the resumed command simulates nothing.
+#[test]
+fn repose_resumes_in_its_folder_and_refuses_it_otherwise() {
+    let dir = fresh_dir("repose_cli");
+    let out = dir.to_str().unwrap();
+    let args = [
+        "repose",
+        "--scale",
+        "quick",
+        "--fill-mm",
+        "25",
+        "--seed",
+        "1",
+        "--set",
+        "0.4,2100,20,0.187,0.54,0.462,0.355,0.7,0.5,0",
+        "-o",
+        out,
+    ];
+    let sandfish = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_sandfish"))
+            .args(args)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert!(sandfish(&[]).status.success());
+    let pile = std::fs::read(dir.join("pile.csv")).unwrap();
+    let refused = sandfish(&[]);
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(!refused.status.success());
+    assert!(
+        message.contains("--resume") && message.contains("--force"),
+        "{message}"
+    );
+    let started = std::time::Instant::now();
+    let resumed = sandfish(&["--resume"]);
+    assert!(resumed.status.success());
+    // Reading three phase records back takes well under a second; the run itself takes ~10 s.
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+    assert_eq!(std::fs::read(dir.join("pile.csv")).unwrap(), pile);
+}

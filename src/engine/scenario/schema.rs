@@ -459,6 +459,10 @@ pub enum MotionEntry {
     },
 }
 
+fn is_false(x: &bool) -> bool {
+    !*x
+}
+
 fn is_zero(x: &f64) -> bool {
     *x == 0.0
 }
@@ -483,6 +487,10 @@ pub struct GuardSection {
     /// settled bed carries the overlaps of its packing.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub max_initial_overlap_fraction: f64,
+    /// Accept values outside the plausibility ranges (`docs/scenario-format.md`, "Plausibility
+    /// ranges"); the hard limits (finite, positive, stable step) still apply.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub allow_implausible_values: bool,
 }
 
 fn default_overlap() -> f64 {
@@ -494,6 +502,7 @@ impl Default for GuardSection {
         GuardSection {
             max_overlap_fraction: default_overlap(),
             max_initial_overlap_fraction: 0.0,
+            allow_implausible_values: false,
         }
     }
 }

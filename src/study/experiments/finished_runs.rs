@@ -50,6 +50,16 @@ impl FinishedRuns {
         }
     }
 
+    /// Removes every kept record (`--force`: start afresh in a used folder).
+    pub fn clear(&self) -> Result<()> {
+        match std::fs::remove_dir_all(&self.dir) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(SandfishError::io(&self.dir, e))
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// The settled bed of `spec`: read if this folder holds it, else `settle()` and kept.
     pub fn bed(
         &self,

@@ -169,6 +169,7 @@ fn tool_scenario(
     file.guards = GuardSection {
         max_overlap_fraction: spec.max_overlap_fraction,
         max_initial_overlap_fraction: spec.max_overlap_fraction,
+        ..GuardSection::default()
     };
     file.particles = (0..bed.positions.len())
         .filter(|&i| keep[i])
