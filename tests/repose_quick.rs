@@ -1,6 +1,7 @@
-//! Snapshot tests of the lifting-cylinder repose test at the `quick` scale (docs/repose.md,
-//! "Simulation set-up" and "Results and investigation"): the Table 9 set and the 12
-//! Plackett–Burman runs of Table 5, seed 1, against the values pinned from
+//! Second test tier (`cargo test --release -- --ignored`; the fast tier's stand-in is
+//! `tests/repose_small.rs`). Snapshot tests of the lifting-cylinder repose test at the `quick`
+//! scale (docs/repose.md, "Simulation set-up" and "Results and investigation"): the Table 9 set and
+//! the 12 Plackett–Burman runs of Table 5, seed 1, against the values pinned from
 //! `validation/reference/repose_quick/runs/` (packing seeds 1, 2, 3).
 //!
 //! A run is deterministic, so on the machine that pinned the values they come back bit for bit
@@ -120,11 +121,13 @@ fn run_and_check(ids: &[&str]) -> String {
 }
 
 #[test]
+#[ignore = "second tier: 13 quick repose runs, about 3 minutes; cargo test --release -- --ignored"]
 fn table9_set_at_quick_scale_stands_as_a_column() {
     insta::assert_snapshot!(run_and_check(&["table9"]));
 }
 
 #[test]
+#[ignore = "second tier: 13 quick repose runs, about 3 minutes; cargo test --release -- --ignored"]
 fn plackett_burman_runs_1_to_6_at_quick_scale() {
     insta::assert_snapshot!(run_and_check(&[
         "pb01", "pb02", "pb03", "pb04", "pb05", "pb06"
@@ -132,6 +135,7 @@ fn plackett_burman_runs_1_to_6_at_quick_scale() {
 }
 
 #[test]
+#[ignore = "second tier: 13 quick repose runs, about 3 minutes; cargo test --release -- --ignored"]
 fn plackett_burman_runs_7_to_12_at_quick_scale() {
     insta::assert_snapshot!(run_and_check(&[
         "pb07", "pb08", "pb09", "pb10", "pb11", "pb12"

@@ -1,7 +1,8 @@
-//! Quick-scale tools-in-soil checks (docs/tools-in-soil.md §9): a reduced wedge sweep (30°, 40°,
-//! 50°) and two serrated wedges (b, e) on the three quick-preset beds, and the swinging body.
-//! One study is shared by the tests (about 1.5 minutes of wedges and ≈ 15 minutes of CPU for the
-//! six eight-period swing runs, which run concurrently on the two cores).
+//! Second test tier (`cargo test --release -- --ignored`; the fast tier's stand-in is
+//! `tests/tools_small.rs`). Quick-scale tools-in-soil checks (docs/tools-in-soil.md §9): a reduced
+//! wedge sweep (30°, 40°, 50°) and two serrated wedges (b, e) on the three quick-preset beds, and
+//! the swinging body. One study is shared by the tests (about 1.5 minutes of wedges and ≈ 15
+//! minutes of CPU for the six eight-period swing runs, which run concurrently on the two cores).
 //!
 //! Two kinds of check on each result:
 //! * an insta snapshot of the values at three decimals: the engine is deterministic (same
@@ -50,6 +51,7 @@ fn assert_within_seed_noise(what: &str, value: f64, pinned: f64, seed_sd: f64, n
 }
 
 #[test]
+#[ignore = "second tier: the quick tools study, about 11 minutes; cargo test --release -- --ignored"]
 fn beds_reload_bit_identically() {
     assert!(study().beds_reload_identical);
     assert_eq!(study().beds.len(), 3);
@@ -65,6 +67,7 @@ const PIN50: f64 = 1.117;
 const SD50: f64 = 0.112;
 
 #[test]
+#[ignore = "second tier: the quick tools study, about 11 minutes; cargo test --release -- --ignored"]
 fn normalised_wedge_sweep_snapshot() {
     let mut text = String::new();
     for s in &study().sweep {
@@ -101,6 +104,7 @@ const PINE: f64 = 3.89;
 const SDE: f64 = 3.96;
 
 #[test]
+#[ignore = "second tier: the quick tools study, about 11 minutes; cargo test --release -- --ignored"]
 fn drag_reduction_snapshot() {
     let mut text = String::new();
     for s in &study().serrated {
@@ -144,6 +148,7 @@ fn swing_mean() -> &'static sandfish::study::experiments::swing::SwingMean {
 }
 
 #[test]
+#[ignore = "second tier: the quick tools study, about 11 minutes; cargo test --release -- --ignored"]
 fn swing_flank_pressures_lock_to_the_wave_frequency_in_anti_phase() {
     let ens = study().swing.as_ref().expect("swing requested");
     let mean = swing_mean();
@@ -200,6 +205,7 @@ fn swing_flank_pressures_lock_to_the_wave_frequency_in_anti_phase() {
 /// Four periods gave p = 0.0077 and 0.015 (docs/tools-in-soil.md §7.4); eight, chosen by the
 /// power calculation of §7.5 with the 1 % level kept, give 1.0e-5 and 7.5e-6.
 #[test]
+#[ignore = "second tier: the quick tools study, about 11 minutes; cargo test --release -- --ignored"]
 fn swing_periodic_component_is_significant_at_one_percent() {
     let mean = swing_mean();
     for flank in [&mean.left, &mean.right] {
