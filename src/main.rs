@@ -10,6 +10,9 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(version, about, long_about = None)]
 struct Cli {
+    /// No progress bar or progress lines on stderr.
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -79,7 +82,9 @@ fn exit_quietly_on_closed_stdout() {
 
 fn main() -> ExitCode {
     exit_quietly_on_closed_stdout();
-    let outcome = match Cli::parse().command {
+    let cli = Cli::parse();
+    cli::progress::set_quiet(cli.quiet);
+    let outcome = match cli.command {
         Command::Reproduce { out } => run_reproduce(&out),
         Command::Soil(cmd) => cli::soil::run(cmd),
         Command::Rsm(cmd) => cli::rsm::run(cmd),
@@ -102,7 +107,11 @@ fn main() -> ExitCode {
 }
 
 fn run_reproduce(out: &std::path::Path) -> Result<()> {
-    let sections = sandfish::study::report::reproduce::reproduce(out)?;
+    let status = sandfish::study::report::reproduce::Status::default();
+    let progress = cli::progress::Progress::new("reproduce");
+    let sections = progress.polled(&|| (status.phase(), status.fraction()), || {
+        sandfish::study::report::reproduce::reproduce(out, &status)
+    })?;
     for section in &sections {
         println!("## {}\n\n{}\n", section.title, section.markdown.trim_end());
     }

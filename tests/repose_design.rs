@@ -57,7 +57,7 @@ fn a_results_folder_refuses_runs_from_other_inputs() {
     let options = RunnerOptions {
         out_dir: Some(dir.clone()),
         jobs: 1,
-        progress: false,
+        progress: None,
     };
     // No tasks: only the folder's inputs record is written and compared (no simulation).
     let quick = ReposePreset::quick();
@@ -85,7 +85,7 @@ fn config(seeds: u64, seed_subset: SeedSubset, only_runs: Option<&[&str]>) -> Ca
         runner: RunnerOptions {
             out_dir: None,
             jobs: 1,
-            progress: false,
+            progress: None,
         },
         verify_seeds: 0,
         readings: vec![DesignReading::AsPrinted],

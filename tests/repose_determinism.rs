@@ -94,7 +94,7 @@ fn records_do_not_depend_on_jobs_or_on_being_read_back() {
     let options = |jobs, out_dir: Option<std::path::PathBuf>| RunnerOptions {
         out_dir,
         jobs,
-        progress: false,
+        progress: None,
     };
     let serial = run_design(&tasks, &preset, &options(1, None)).unwrap();
     let parallel = run_design(&tasks, &preset, &options(2, Some(dir.clone()))).unwrap();

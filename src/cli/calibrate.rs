@@ -1,6 +1,7 @@
 //! `sandfish calibrate --design paper`: the paper's 46 calibration runs through sandfish's
 //! repose test, compared with the paper's angles, and the paper's analysis re-done.
 
+use super::progress::Progress;
 use clap::Args;
 use sandfish::engine::io::write_atomically;
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
@@ -9,9 +10,10 @@ use sandfish::study::repose_design::calibrate::{CalibrateOutcome, calibrate};
 use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
 use sandfish::study::repose_design::reading::DesignReading;
 use sandfish::study::repose_design::results_table::{parity_plot, results_csv};
-use sandfish::study::repose_design::runner::RunnerOptions;
+use sandfish::study::repose_design::runner::{RunCounts, RunnerOptions};
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Arguments of `calibrate`.
 #[derive(Args)]
@@ -99,7 +101,8 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         ),
     };
     let started = std::time::Instant::now();
-    let outcome = calibrate(&CalibrateConfig {
+    let counts = Arc::new(RunCounts::default());
+    let config = CalibrateConfig {
         preset: preset.clone(),
         seeds: args.seeds,
         seed_subset,
@@ -107,7 +110,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         runner: RunnerOptions {
             out_dir: Some(args.out.clone()),
             jobs: args.jobs,
-            progress: true,
+            progress: Some(Arc::clone(&counts)),
         },
         verify_seeds: if args.no_verify {
             0
@@ -116,7 +119,16 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         },
         readings,
         replicate_packings,
-    })?;
+    };
+    let status = || {
+        let (done, total) = counts.get();
+        (
+            format!("{done}/{total} runs"),
+            done as f64 / total.max(1) as f64,
+        )
+    };
+    let progress = Progress::new("calibrate");
+    let outcome = progress.polled(&status, || calibrate(&config))?;
     let md = summary_markdown(
         &args,
         &source,

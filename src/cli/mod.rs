@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod calibrate;
 pub mod geometry;
+pub mod progress;
 pub mod repose;
 pub mod repose_run;
 pub mod rsm;

@@ -1,12 +1,13 @@
 //! `sandfish repose`: one lifting-cylinder repose simulation (docs/repose.md, "Simulation set-up").
 
+use super::progress::Progress;
 use clap::Args;
 use sandfish::Result;
 use sandfish::engine::io::write_atomically;
 use sandfish::study::analysis::repose_angle::pile_csv;
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
 use sandfish::study::experiments::repose::{
-    ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose,
+    ReposeFactors, ReposePreset, ReposeRun, TimeStepRule, run_repose_reporting,
 };
 use std::path::PathBuf;
 
@@ -111,7 +112,8 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
         preset,
         seed: args.seed.unwrap_or(base.seed),
     };
-    let outcome = run_repose(&run)?;
+    let progress = Progress::new("repose");
+    let outcome = progress.phased(|report| run_repose_reporting(&run, report))?;
     println!("{}", outcome.summary());
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(|e| sandfish::SandfishError::io(dir, e))?;

@@ -1,9 +1,10 @@
 //! `sandfish run SCENARIO.toml` and `sandfish check SCENARIO.toml` (docs/scenario-format.md,
 //! docs/running-long-simulations.md).
 
+use super::progress::Progress;
 use clap::Args;
 use sandfish::engine::scenario::Scenario;
-use sandfish::engine::scenario::runner::{CHECKPOINT_FILE, RunOptions, run_scenario};
+use sandfish::engine::scenario::runner::{CHECKPOINT_FILE, RunOptions, run_scenario_reporting};
 use sandfish::study::experiments::experiment_files::{
     ExperimentKind, ReposeExperiment, experiment_kind,
 };
@@ -106,7 +107,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         resume: args.resume,
         stop_at_step: args.until_step,
     };
-    let outcome = run_scenario(&scenario, &options, &interrupt)?;
+    let progress = Progress::new("run");
+    let outcome = progress.phased(|report| {
+        report("build and fill", 0.0);
+        run_scenario_reporting(&scenario, &options, &interrupt, &mut |step, last| {
+            report("step", step as f64 / last.max(1) as f64)
+        })
+    })?;
     println!(
         "step {} of {} (t = {} s), {} steps this run, {} particles removed by outflow",
         outcome.final_step,

@@ -1,10 +1,11 @@
 //! `sandfish tools`: the tools-in-soil study (wedge sweep, serrated wedges, swinging body) at a
 //! chosen preset, written as a report folder (docs/tools-in-soil.md).
 
+use super::progress::Progress;
 use clap::Args;
 use sandfish::Result;
 use sandfish::study::experiments::presets::ToolPreset;
-use sandfish::study::report::tools_section::{full_options, render, run_with_progress};
+use sandfish::study::report::tools_section::{full_options, render, run_concurrently};
 use sandfish::study::report::write_report;
 use std::path::PathBuf;
 
@@ -59,7 +60,10 @@ pub fn run(args: ToolsArgs) -> Result<()> {
     }
     opts.vtk = args.vtk_dir.map(|d| (d, args.vtk_interval));
     let started = std::time::Instant::now();
-    let study = run_with_progress(&opts)?;
+    let progress = Progress::new("tools");
+    let study = run_concurrently(&opts, &|phase, f| progress.update(phase, f));
+    progress.finish();
+    let study = study?;
     let section = render(&study)?;
     println!("## {}\n\n{}", section.title, section.markdown.trim_end());
     write_report(&args.out, &[section])?;

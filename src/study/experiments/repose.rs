@@ -80,7 +80,21 @@ pub struct ReposeOutcome {
 /// Runs the lifting-cylinder test: the run's scenario ([`repose_scenario`]) builds the world,
 /// then the three phases of [`super::repose_phases`] and the angle measurement.
 pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
+    run_repose_reporting(run, &mut |_, _| {})
+}
+
+/// Typical shares of a quick run's time before the lift and before the rest phase (progress
+/// fractions; the phases end on criteria, so their lengths are known only afterwards).
+const LIFT_STARTS_AT: f64 = 0.4;
+const REST_STARTS_AT: f64 = 0.6;
+
+/// [`run_repose`], with `progress(phase, fraction)` at the start of each phase.
+pub fn run_repose_reporting(
+    run: &ReposeRun,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<ReposeOutcome> {
     let preset = &run.preset;
+    progress("fill and settle", 0.0);
     let apparatus = repose_scenario(run)?;
     // The scenario file has no key for the JKR friction load; the builder takes it.
     let mut world = apparatus
@@ -93,6 +107,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
     let check_steps = steps_in(preset.check_interval_s, dt);
     let settle_s = settle_fill(&mut world, preset, check_steps)?;
     let settled_fill = pile_in_id_order(&world);
+    progress("lift", LIFT_STARTS_AT);
     let lift_end = lift_tube(
         &mut world,
         preset,
@@ -105,6 +120,7 @@ pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
         sectors: preset.sectors,
         ..ReposeOptions::default()
     };
+    progress("come to rest", REST_STARTS_AT);
     let rest = come_to_rest(&mut world, preset, &options, apparatus.r_min_m, check_steps)?;
     let wall_s = clock.elapsed().as_secs_f64();
     let phases = Phases {

@@ -119,7 +119,7 @@ fn interval_over_seeds(values: &[f64]) -> Result<MeanInterval> {
 type SeedRuns = (Vec<WedgeRun>, Vec<(u64, String)>);
 
 /// The study's options asked for what the statistics need: two seeds and the 40° reference.
-fn check_options(opts: &StudyOptions) -> Result<()> {
+pub fn check_options(opts: &StudyOptions) -> Result<()> {
     if opts.preset.seeds.len() < 2 {
         return Err(SandfishError::invalid(
             "preset.seeds",
@@ -288,9 +288,48 @@ fn larger_bin_run(
     }
 }
 
-/// Run the study; `progress(stage, fraction)` reports each run's progress.
+/// The study's progress as one fraction: every bed settle and tool run counts one unit, the
+/// concurrent swings one per seed; a new stage closes the run before it.
+struct StudyProgress<'a> {
+    report: &'a mut dyn FnMut(&str, f64),
+    units: f64,
+    done: f64,
+    stage: String,
+    weight: f64,
+}
+
+impl StudyProgress<'_> {
+    /// `fraction` of the run `stage`, which weighs `weight` units.
+    fn run(&mut self, stage: &str, fraction: f64, weight: f64) {
+        if stage != self.stage {
+            self.done += if self.stage.is_empty() {
+                0.0
+            } else {
+                self.weight
+            };
+            self.stage = stage.to_string();
+            self.weight = weight;
+        }
+        let overall = (self.done + weight * fraction.clamp(0.0, 1.0)) / self.units;
+        (self.report)(stage, overall.min(1.0));
+    }
+}
+
+/// Run the study; `progress(stage, fraction)` receives the current run and the fraction of the
+/// whole study done ([`StudyProgress`]).
 pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Result<ToolStudy> {
     check_options(opts)?;
+    let seeds = opts.preset.seeds.len();
+    let tools = opts.angles_deg.len() + opts.serrated.len();
+    let mut tally = StudyProgress {
+        report: progress,
+        units: (seeds * (1 + tools) + 2 * usize::from(opts.larger_bin) + opts.swing_seeds.len())
+            .max(1) as f64,
+        done: 0.0,
+        stage: String::new(),
+        weight: 1.0,
+    };
+    let progress = &mut |stage: &str, f: f64| tally.run(stage, f, 1.0);
     let preset = &opts.preset;
     let model = preset.bin.soil_model()?;
     let beds = settle_beds(preset, progress)?;
@@ -343,7 +382,7 @@ pub fn run_study(opts: &StudyOptions, progress: &mut dyn FnMut(&str, f64)) -> Re
                 seeds: &opts.swing_seeds,
                 vtk: opts.vtk.as_ref(),
             },
-            progress,
+            &mut |stage: &str, f: f64| tally.run(stage, f, opts.swing_seeds.len() as f64),
         )?),
     };
     Ok(ToolStudy {

@@ -10,14 +10,15 @@ use crate::study::repose_design::calibrate::calibrate;
 use crate::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
 use crate::study::repose_design::reading::DesignReading;
 use crate::study::repose_design::results_table::{parity_plot, results_csv};
-use crate::study::repose_design::runner::RunnerOptions;
+use crate::study::repose_design::runner::{RunCounts, RunnerOptions};
+use std::sync::Arc;
 
 /// Packing seeds of the Table 9 set in the report (the other runs: seed 1).
 pub const REPORT_SEEDS: u64 = 3;
 
 /// The section, with `repose_quick_results.csv` and `repose_quick_parity.svg`. Runs the
-/// simulations on two threads with a progress bar (about 10 minutes on two cores).
-pub fn section() -> Result<Section> {
+/// simulations on two threads (about 8 minutes on two idle cores), counting them in `progress`.
+pub fn section(progress: Option<Arc<RunCounts>>) -> Result<Section> {
     let preset = ReposePreset::quick();
     let started = std::time::Instant::now();
     let outcome = calibrate(&CalibrateConfig {
@@ -28,7 +29,7 @@ pub fn section() -> Result<Section> {
         runner: RunnerOptions {
             out_dir: None,
             jobs: 2,
-            progress: true,
+            progress,
         },
         verify_seeds: REPORT_SEEDS,
         readings: vec![DesignReading::AsPrinted],

@@ -3,8 +3,8 @@
 //! there read back instead of recomputed.
 
 use std::path::PathBuf;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use super::results_folder::{check_run_inputs, read_finished, record_path};
 use super::run_list::DesignRun;
@@ -20,12 +20,32 @@ pub struct RunnerOptions {
     pub out_dir: Option<PathBuf>,
     /// Worker threads (≥ 1).
     pub jobs: usize,
-    /// Show an indicatif progress bar with ETA on stderr.
-    pub progress: bool,
+    /// Counts of finished and of all runs, kept up to date for a progress display (None: no
+    /// counting).
+    pub progress: Option<Arc<RunCounts>>,
+}
+
+/// How many runs a table has and how many of them have finished (read back or computed), added
+/// up over every [`run_design`] call that shares it; the workers update it as runs finish.
+#[derive(Debug, Default)]
+pub struct RunCounts {
+    pub finished: AtomicUsize,
+    pub total: AtomicUsize,
+}
+
+impl RunCounts {
+    /// (finished, total) now.
+    pub fn get(&self) -> (usize, usize) {
+        (
+            self.finished.load(Ordering::Relaxed),
+            self.total.load(Ordering::Relaxed),
+        )
+    }
 }
 
 /// Runs every (run, seed) task on `options.jobs` threads; returns the records in task order.
-/// Finished tasks found in `out_dir` are read back, not recomputed.
+/// Finished tasks found in `out_dir` are read back, not recomputed, and a task that repeats an
+/// earlier one's factors and seed is simulated once ([`split_repeats`]).
 pub fn run_design(
     tasks: &[(DesignRun, u64)],
     preset: &ReposePreset,
@@ -52,9 +72,31 @@ pub fn run_design(
             None => pending.push(i),
         }
     }
-    let bar = progress_bar(options.progress, tasks.len(), pending.len(), preset);
-    let results = run_pending(tasks, preset, options, &pending, results, &bar)?;
-    bar.finish_and_clear();
+    if let Some(counts) = &options.progress {
+        counts.total.fetch_add(tasks.len(), Ordering::Relaxed);
+        counts
+            .finished
+            .fetch_add(tasks.len() - pending.len(), Ordering::Relaxed);
+    }
+    let (originals, copies) = split_repeats(tasks, &pending);
+    let mut results = run_pending(tasks, preset, options, &originals, results)?;
+    for (copy, original) in copies {
+        let (run, seed) = &tasks[copy];
+        let outcome = results[original].clone().map(|r| {
+            r.and_then(|record| {
+                let record = RunRecord {
+                    id: run.id.clone(),
+                    ..record
+                };
+                write_record(options, run, *seed, &record)?;
+                Ok(record)
+            })
+        });
+        results[copy] = outcome;
+        if let Some(counts) = &options.progress {
+            counts.finished.fetch_add(1, Ordering::Relaxed);
+        }
+    }
     results
         .into_iter()
         .zip(tasks)
@@ -68,28 +110,40 @@ pub fn run_design(
         .collect()
 }
 
-/// An indicatif bar with ETA over `tasks` runs, `pending` of them still to run (hidden unless
-/// `shown`).
-fn progress_bar(
-    shown: bool,
-    tasks: usize,
-    pending: usize,
-    preset: &ReposePreset,
-) -> indicatif::ProgressBar {
-    if !shown {
-        return indicatif::ProgressBar::hidden();
+/// The pending tasks to simulate, and the (copy, original) pairs of pending tasks whose factors
+/// and seed equal an earlier pending task's (Table 8's repeated centre point at shared
+/// packings): a run is deterministic, so a copy's record is its original's under its own id.
+fn split_repeats(
+    tasks: &[(DesignRun, u64)],
+    pending: &[usize],
+) -> (Vec<usize>, Vec<(usize, usize)>) {
+    let mut originals: Vec<usize> = Vec::new();
+    let mut copies = Vec::new();
+    for &i in pending {
+        let (run, seed) = &tasks[i];
+        let same = |&&j: &&usize| tasks[j].1 == *seed && tasks[j].0.factors == run.factors;
+        match originals.iter().find(same) {
+            Some(&j) => copies.push((i, j)),
+            None => originals.push(i),
+        }
     }
-    let bar = indicatif::ProgressBar::new(tasks as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, ETA {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.set_message(format!("repose {} scale", preset.name));
-    bar.set_position((tasks - pending) as u64);
-    bar.reset_eta();
-    bar
+    (originals, copies)
+}
+
+/// Write `record` to the results folder, if there is one.
+fn write_record(
+    options: &RunnerOptions,
+    run: &DesignRun,
+    seed: u64,
+    record: &RunRecord,
+) -> Result<()> {
+    match &options.out_dir {
+        Some(dir) => write_atomically(
+            &record_path(dir, &run.id, seed),
+            record_csv(record)?.as_bytes(),
+        ),
+        None => Ok(()),
+    }
 }
 
 /// Runs the tasks at the indices `pending` on `options.jobs` threads, each taking the next
@@ -101,7 +155,6 @@ fn run_pending(
     options: &RunnerOptions,
     pending: &[usize],
     results: Vec<Option<Result<RunRecord>>>,
-    bar: &indicatif::ProgressBar,
 ) -> Result<Vec<Option<Result<RunRecord>>>> {
     let results = Mutex::new(results);
     let next = AtomicUsize::new(0);
@@ -113,18 +166,15 @@ fn run_pending(
                     let Some(&i) = pending.get(k) else { break };
                     let (run, seed) = &tasks[i];
                     let outcome = run_one(run, preset, *seed).and_then(|record| {
-                        if let Some(dir) = &options.out_dir {
-                            write_atomically(
-                                &record_path(dir, &run.id, *seed),
-                                record_csv(&record)?.as_bytes(),
-                            )?;
-                        }
+                        write_record(options, run, *seed, &record)?;
                         Ok(record)
                     });
                     if let Ok(mut r) = results.lock() {
                         r[i] = Some(outcome);
                     }
-                    bar.inc(1);
+                    if let Some(counts) = &options.progress {
+                        counts.finished.fetch_add(1, Ordering::Relaxed);
+                    }
                 }
             });
         }
@@ -171,7 +221,7 @@ mod tests {
         let options = RunnerOptions {
             out_dir: Some(dir.clone()),
             jobs: 1,
-            progress: false,
+            progress: None,
         };
         let err = run_design(&[(run.clone(), 1)], &preset, &options).unwrap_err();
         assert!(err.to_string().contains("found run verify seed 1"), "{err}");
@@ -181,8 +231,51 @@ mod tests {
             ..record
         };
         std::fs::write(&path, record_csv(&own).unwrap()).unwrap();
+        let counts = Arc::new(RunCounts::default());
+        let options = RunnerOptions {
+            progress: Some(Arc::clone(&counts)),
+            ..options
+        };
         let back = run_design(&[(run, 1)], &preset, &options).unwrap();
         assert_eq!(back, vec![own]);
+        // A run read back counts as finished for the progress display.
+        assert_eq!(counts.get(), (1, 1));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_repeated_design_point_at_the_same_seed_is_simulated_once() {
+        // Coarse grains (≈ 90 of them): a short run that still measures.
+        let preset = ReposePreset {
+            coarse_grain_k: 5.0,
+            ..ReposePreset::quick()
+        };
+        let centre = paper_design().unwrap().remove(0);
+        let repeat = DesignRun {
+            id: "repeat".into(),
+            run: 99,
+            ..centre.clone()
+        };
+        let counts = Arc::new(RunCounts::default());
+        let options = RunnerOptions {
+            out_dir: None,
+            jobs: 2,
+            progress: Some(Arc::clone(&counts)),
+        };
+        let records = run_design(&[(centre, 1), (repeat, 1)], &preset, &options).unwrap();
+        assert!(
+            records[0].particles > 0 && records[0].wall_s > 0.0,
+            "{:?}",
+            records[0]
+        );
+        // The same wall-clock time to the nanosecond: one simulation, not two.
+        assert_eq!(
+            records[1],
+            RunRecord {
+                id: "repeat".into(),
+                ..records[0].clone()
+            }
+        );
+        assert_eq!(counts.get(), (2, 2));
     }
 }

@@ -67,11 +67,22 @@ pub fn run_scenario(
     options: &RunOptions,
     interrupt: &AtomicBool,
 ) -> Result<RunOutcome> {
+    run_scenario_reporting(scenario, options, interrupt, &mut |_, _| {})
+}
+
+/// [`run_scenario`], calling `progress(step, last)` after every step (`last`: the step the run
+/// stops at).
+pub fn run_scenario_reporting(
+    scenario: &Scenario,
+    options: &RunOptions,
+    interrupt: &AtomicBool,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<RunOutcome> {
     let mut run = Run::start(scenario, options)?;
     let last = options
         .stop_at_step
         .map_or(scenario.steps(), |s| s.min(scenario.steps()));
-    let failure = run.step_until(last, interrupt)?;
+    let failure = run.step_until(last, interrupt, progress)?;
     run.finish(failure)
 }
 
@@ -126,7 +137,12 @@ impl<'a> Run<'a> {
     /// Steps until step `last` or an interrupt, applying the outflow boundary, the domain guard
     /// and the outputs after each step. A guard failure ends the stepping and is returned as
     /// `Ok(Some(failure))`; an output that cannot be written is an `Err`.
-    fn step_until(&mut self, last: u64, interrupt: &AtomicBool) -> Result<Option<SandfishError>> {
+    fn step_until(
+        &mut self,
+        last: u64,
+        interrupt: &AtomicBool,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Option<SandfishError>> {
         let (lo, hi) = self.scenario.domain();
         let z_min = self.scenario.outflow_z_min_m();
         while self.world.step_count() < last {
@@ -142,6 +158,7 @@ impl<'a> Run<'a> {
             }
             let step = self.world.step_count();
             self.write_outputs(step)?;
+            progress(step, last);
             if interrupt.load(Ordering::Relaxed) {
                 self.interrupted = true;
                 break;

@@ -17,10 +17,11 @@ mod sweep;
 mod swing;
 
 use super::Section;
-use crate::Result;
 use crate::study::experiments::presets::ToolPreset;
-use crate::study::experiments::study::{StudyOptions, ToolStudy, run_study};
-use indicatif::{ProgressBar, ProgressStyle};
+use crate::study::experiments::study::{StudyOptions, ToolStudy, check_options, run_study};
+use crate::study::experiments::swing_study::{SwingSeeds, swing_ensemble};
+use crate::{Result, SandfishError};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The full study at `preset` with every angle, all eight serrated wedges, the larger-bin check
 /// and the swing at every seed.
@@ -35,25 +36,65 @@ pub fn full_options(preset: ToolPreset) -> StudyOptions {
     }
 }
 
-/// Run `opts` with a progress bar on stderr.
-pub fn run_with_progress(opts: &StudyOptions) -> Result<ToolStudy> {
-    let bar = ProgressBar::new(1000);
-    if let Ok(style) = ProgressStyle::with_template("tools [{elapsed_precise}] {bar:30} {msg}") {
-        bar.set_style(style);
-    }
-    let study = run_study(opts, &mut |stage, fraction| {
-        bar.set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
-        if bar.message() != stage {
-            bar.set_message(stage.to_string());
-        }
+/// CPU of one quick swing seed (its bed and eight periods) in units of one wedge run or bed
+/// settle, for the progress fraction: ≈ 125 s against ≈ 1.6 s (docs/runtimes.md).
+const SWING_SEED_UNITS: f64 = 75.0;
+
+/// Run `opts`: the wedges on this thread and the swings (each settling its own bed) on theirs,
+/// at the same time; the study is what [`run_study`] gives for `opts`, bit for bit.
+/// `progress(phase, fraction of the whole)` is called from both.
+pub fn run_concurrently(
+    opts: &StudyOptions,
+    progress: &(dyn Fn(&str, f64) + Sync),
+) -> Result<ToolStudy> {
+    check_options(opts)?;
+    let wedges = StudyOptions {
+        swing_seeds: Vec::new(),
+        ..opts.clone()
+    };
+    let seeds = opts.preset.seeds.len();
+    let weights = [
+        (seeds * (1 + opts.angles_deg.len() + opts.serrated.len())
+            + 2 * usize::from(opts.larger_bin)) as f64,
+        SWING_SEED_UNITS * opts.swing_seeds.len() as f64,
+    ];
+    let parts = [AtomicU64::new(0), AtomicU64::new(0)];
+    let report = |part: usize, phase: &str, fraction: f64| {
+        parts[part].store(fraction.to_bits(), Ordering::Relaxed);
+        let done: f64 = (0..2)
+            .map(|i| weights[i] * f64::from_bits(parts[i].load(Ordering::Relaxed)))
+            .sum();
+        progress(phase, done / (weights[0] + weights[1]));
+    };
+    let (study, swing) = std::thread::scope(|scope| {
+        let swing = (!opts.swing_seeds.is_empty()).then(|| {
+            scope.spawn(|| {
+                let seeds = SwingSeeds {
+                    preset: &opts.preset,
+                    seeds: &opts.swing_seeds,
+                    vtk: opts.vtk.as_ref(),
+                };
+                swing_ensemble(seeds, &mut |phase, f| report(1, phase, f))
+            })
+        });
+        let study = run_study(&wedges, &mut |phase, f| report(0, phase, f));
+        (study, swing.map(|h| h.join()))
     });
-    bar.finish_and_clear();
-    study
+    let swing = match swing {
+        None => None,
+        Some(Ok(ensemble)) => Some(ensemble?),
+        Some(Err(_)) => {
+            return Err(SandfishError::Numerical {
+                message: "the swing thread panicked".into(),
+            });
+        }
+    };
+    Ok(ToolStudy { swing, ..study? })
 }
 
 /// The section at quick scale (the `reproduce` default).
-pub fn section() -> Result<Section> {
-    let study = run_with_progress(&full_options(ToolPreset::quick()))?;
+pub fn section(progress: &(dyn Fn(&str, f64) + Sync)) -> Result<Section> {
+    let study = run_concurrently(&full_options(ToolPreset::quick()), progress)?;
     render(&study)
 }
 /// Markdown, CSV and SVG of a finished study.
