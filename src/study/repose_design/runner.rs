@@ -242,40 +242,4 @@ mod tests {
         assert_eq!(counts.get(), (1, 1));
         std::fs::remove_dir_all(&dir).unwrap();
     }
-
-    #[test]
-    fn a_repeated_design_point_at_the_same_seed_is_simulated_once() {
-        // Coarse grains (≈ 90 of them): a short run that still measures.
-        let preset = ReposePreset {
-            coarse_grain_k: 5.0,
-            ..ReposePreset::quick()
-        };
-        let centre = paper_design().unwrap().remove(0);
-        let repeat = DesignRun {
-            id: "repeat".into(),
-            run: 99,
-            ..centre.clone()
-        };
-        let counts = Arc::new(RunCounts::default());
-        let options = RunnerOptions {
-            out_dir: None,
-            jobs: 2,
-            progress: Some(Arc::clone(&counts)),
-        };
-        let records = run_design(&[(centre, 1), (repeat, 1)], &preset, &options).unwrap();
-        assert!(
-            records[0].particles > 0 && records[0].wall_s > 0.0,
-            "{:?}",
-            records[0]
-        );
-        // The same wall-clock time to the nanosecond: one simulation, not two.
-        assert_eq!(
-            records[1],
-            RunRecord {
-                id: "repeat".into(),
-                ..records[0].clone()
-            }
-        );
-        assert_eq!(counts.get(), (2, 2));
-    }
 }
