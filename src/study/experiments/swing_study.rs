@@ -34,6 +34,10 @@ pub struct SwingSeeds<'a> {
     pub vtk: Option<&'a (PathBuf, f64)>,
 }
 
+/// Share of a seed's progress fraction for settling its bed (about its share of the simulated
+/// time: a settle of 0.06–0.25 s against the 0.85 s swing in the same grains).
+const SETTLE_SHARE: f64 = 0.15;
+
 /// The swing at packing seed `seed` (the `index`-th of the swing seeds: the first writes the
 /// VTK snapshots); `fraction` receives its progress as f64 bits.
 fn swing_at_seed(
@@ -48,7 +52,9 @@ fn swing_at_seed(
         ..preset.swing_bin.clone()
     };
     let swing_model = spec.soil_model()?;
-    let bed = settle_bed(&spec, &mut |_, _| {})?;
+    let bed = settle_bed(&spec, &mut |t, tmax| {
+        fraction.store((SETTLE_SHARE * t / tmax).to_bits(), Ordering::Relaxed);
+    })?;
     let vtk = opts
         .vtk
         .filter(|_| index == 0)
@@ -58,7 +64,8 @@ fn swing_at_seed(
             interval_s: *interval,
         });
     let mut publish = |t: f64, tmax: f64| {
-        fraction.store((t / tmax).to_bits(), Ordering::Relaxed);
+        let f = SETTLE_SHARE + (1.0 - SETTLE_SHARE) * t / tmax;
+        fraction.store(f.to_bits(), Ordering::Relaxed);
     };
     let outcome = match run_swing(preset, &bed, &swing_model, vtk, &mut publish) {
         Ok(run) => Ok((seed, Ok((run, bed)))),
