@@ -11,6 +11,9 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(version, about, long_about = None)]
 struct Cli {
+    /// No progress bar or progress lines on stderr.
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -23,6 +26,14 @@ enum Command {
         /// Output folder (created if missing; checked before any simulation).
         #[arg(short, long, default_value = "out")]
         out: std::path::PathBuf,
+        /// Continue an earlier report in --out: its finished simulations (OUT/runs/,
+        /// OUT/repose_runs/runs/) are read back, not run again.
+        #[arg(long, conflicts_with = "force")]
+        resume: bool,
+        /// Start afresh in a used --out folder: the earlier report's files and kept runs are
+        /// removed first.
+        #[arg(long)]
+        force: bool,
     },
     /// Closed-form soil calculators (§3.2.1, eqs 3–4, texture) and the wedge force balance (§4.2).
     #[command(subcommand)]
@@ -91,8 +102,10 @@ fn parse_command_line() -> Cli {
 
 fn main() -> ExitCode {
     exit_quietly_on_closed_stdout();
-    let outcome = match parse_command_line().command {
-        Command::Reproduce { out } => run_reproduce(&out),
+    let cli = parse_command_line();
+    cli::progress::set_quiet(cli.quiet);
+    let outcome = match cli.command {
+        Command::Reproduce { out, resume, force } => run_reproduce(&out, resume, force),
         Command::Soil(cmd) => cli::soil::run(cmd),
         Command::Rsm(cmd) => cli::rsm::run(cmd),
         Command::ReposeAngle(args) => cli::repose::run(args),
@@ -117,9 +130,19 @@ fn main() -> ExitCode {
     }
 }
 
-fn run_reproduce(out: &std::path::Path) -> Result<()> {
-    sandfish::engine::io::prepare_output_folder("--out", out)?;
-    let sections = sandfish::study::report::reproduce::reproduce(out)?;
+fn run_reproduce(out: &std::path::Path, resume: bool, force: bool) -> Result<()> {
+    sandfish::engine::scenario::runner::prepare_run_folder("--out", out, resume, force)?;
+    if force {
+        let (repose_runs, finished) = sandfish::study::report::reproduce::kept_runs(out);
+        finished.clear()?;
+        sandfish::study::experiments::finished_runs::FinishedRuns::in_folder(&repose_runs)
+            .clear()?;
+    }
+    let status = sandfish::study::report::reproduce::Status::default();
+    let progress = cli::progress::Progress::new("reproduce");
+    let sections = progress.polled(&|| (status.phase(), status.fraction()), || {
+        sandfish::study::report::reproduce::reproduce(out, &status)
+    })?;
     for section in &sections {
         print!("{}", cli::plain::section(&section.title, &section.markdown));
     }

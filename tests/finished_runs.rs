@@ -144,7 +144,7 @@ fn an_interrupted_repose_run_continues_from_its_last_phase_bit_for_bit() {
     let whole = run_repose(&run).unwrap();
     let dir = fresh_dir("repose");
     let store = FinishedRuns::in_folder(&dir);
-    run_repose_kept(&run, Some(&store)).unwrap();
+    run_repose_kept(&run, Some(&store), &mut |_, _| {}).unwrap();
     let phases = records(&dir, "phase_");
     assert_eq!(phases.len(), 3, "{phases:?}");
     // Interrupted after the settle phase: only its record is left.
@@ -154,7 +154,7 @@ fn an_interrupted_repose_run_continues_from_its_last_phase_bit_for_bit() {
     {
         std::fs::remove_file(p).unwrap();
     }
-    let resumed = run_repose_kept(&run, Some(&store)).unwrap();
+    let resumed = run_repose_kept(&run, Some(&store), &mut |_, _| {}).unwrap();
     let pile_bits = |o: &sandfish::study::experiments::repose::ReposeOutcome| {
         o.pile
             .iter()

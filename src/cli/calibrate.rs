@@ -2,6 +2,7 @@
 //! repose test, compared with the paper's angles, and the paper's analysis re-done.
 
 use super::checks::as_flag;
+use super::progress::Progress;
 use clap::Args;
 use sandfish::engine::io::{prepare_output_folder, write_atomically};
 use sandfish::study::experiments::experiment_files::ReposeExperiment;
@@ -10,10 +11,11 @@ use sandfish::study::repose_design::calibrate::{CalibrateOutcome, calibrate};
 use sandfish::study::repose_design::config::{CalibrateConfig, ReplicatePackings, SeedSubset};
 use sandfish::study::repose_design::reading::DesignReading;
 use sandfish::study::repose_design::results_table::{parity_plot, results_csv};
-use sandfish::study::repose_design::runner::RunnerOptions;
+use sandfish::study::repose_design::runner::{RunCounts, RunnerOptions};
 use sandfish::study::repose_design::tasks::MAX_SEEDS;
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Arguments of `calibrate`.
 #[derive(Args)]
@@ -150,7 +152,8 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
     };
     prepare_output_folder("--out", &args.out)?;
     let started = std::time::Instant::now();
-    let outcome = calibrate(&CalibrateConfig {
+    let counts = Arc::new(RunCounts::default());
+    let config = CalibrateConfig {
         preset: preset.clone(),
         seeds: args.seeds,
         seed_subset,
@@ -158,7 +161,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         runner: RunnerOptions {
             out_dir: Some(args.out.clone()),
             jobs: args.jobs,
-            progress: true,
+            progress: Some(Arc::clone(&counts)),
         },
         verify_seeds: if args.no_verify {
             0
@@ -167,8 +170,18 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         },
         readings,
         replicate_packings,
-    })
-    .map_err(config_key_as_flag)?;
+    };
+    let status = || {
+        let (done, total) = counts.get();
+        (
+            format!("{done}/{total} runs"),
+            done as f64 / total.max(1) as f64,
+        )
+    };
+    let progress = Progress::new("calibrate");
+    let outcome = progress
+        .polled(&status, || calibrate(&config))
+        .map_err(config_key_as_flag)?;
     let md = summary_markdown(
         &args,
         &source,

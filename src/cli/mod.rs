@@ -6,6 +6,7 @@ pub mod calibrate;
 pub mod checks;
 pub mod geometry;
 pub mod plain;
+pub mod progress;
 pub mod repose;
 pub mod repose_run;
 pub mod rsm;

@@ -2,6 +2,7 @@
 
 use super::checks::{as_flag, in_range, positive};
 use super::plain;
+use super::progress::Progress;
 use clap::Args;
 use sandfish::engine::io::write_atomically;
 use sandfish::engine::scenario::runner::prepare_run_folder;
@@ -140,7 +141,8 @@ pub fn run(args: ReposeRunArgs) -> Result<()> {
         preset,
         seed: args.seed.unwrap_or(base.seed),
     };
-    let outcome = run_repose_kept(&run, finished.as_ref())?;
+    let progress = Progress::new("repose");
+    let outcome = progress.phased(|report| run_repose_kept(&run, finished.as_ref(), report))?;
     println!("{}", outcome.summary());
     if let Some(dir) = &args.out {
         write_atomically(

@@ -1,10 +1,11 @@
 //! `sandfish run SCENARIO.toml` and `sandfish check SCENARIO.toml` (docs/scenario-format.md,
 //! docs/running-long-simulations.md).
 
+use super::progress::Progress;
 use clap::Args;
 use sandfish::engine::interrupt;
 use sandfish::engine::scenario::runner::{
-    CHECKPOINT_FILE, RunOptions, prepare_run_folder, run_scenario,
+    CHECKPOINT_FILE, RunOptions, prepare_run_folder, run_scenario_reporting,
 };
 use sandfish::engine::scenario::schema::ScenarioFile;
 use sandfish::engine::scenario::{Scenario, check_name};
@@ -126,7 +127,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         resume: args.resume,
         stop_at_step: args.until_step,
     };
-    let outcome = run_scenario(&scenario, &options, interrupt::flag())?;
+    let progress = Progress::new("run");
+    let outcome = progress.phased(|report| {
+        report("build and fill", 0.0);
+        run_scenario_reporting(&scenario, &options, interrupt::flag(), &mut |step, last| {
+            report("step", step as f64 / last.max(1) as f64)
+        })
+    })?;
     println!(
         "step {} of {} (t = {} s), {} steps this run, {} particles removed by outflow",
         outcome.final_step,

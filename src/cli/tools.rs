@@ -3,12 +3,13 @@
 
 use super::checks::{as_flag, in_range, positive, serrated_letters};
 use super::plain;
+use super::progress::Progress;
 use clap::Args;
 use sandfish::engine::io::prepare_output_folder;
 use sandfish::engine::scenario::runner::prepare_run_folder;
 use sandfish::study::experiments::finished_runs::FinishedRuns;
 use sandfish::study::experiments::presets::ToolPreset;
-use sandfish::study::report::tools_section::{full_options, render, run_with_progress};
+use sandfish::study::report::tools_section::{full_options, render, run_concurrently};
 use sandfish::study::report::write_report;
 use sandfish::{Result, SandfishError};
 use std::path::PathBuf;
@@ -97,7 +98,10 @@ pub fn run(args: ToolsArgs) -> Result<()> {
     opts.vtk = args.vtk_dir.map(|d| (d, args.vtk_interval));
     opts.finished = Some(finished);
     let started = std::time::Instant::now();
-    let study = run_with_progress(&opts)?;
+    let progress = Progress::new("tools");
+    let study = run_concurrently(&opts, &|phase, f| progress.update(phase, f));
+    progress.finish();
+    let study = study?;
     let section = render(&study)?;
     print!("{}", plain::section(&section.title, &section.markdown));
     write_report(&args.out, &[section])?;

@@ -83,7 +83,7 @@ pub struct ReposeOutcome {
 /// Runs the lifting-cylinder test: the run's scenario ([`repose_scenario`]) builds the world,
 /// then the three phases of [`super::repose_phases`] and the angle measurement.
 pub fn run_repose(run: &ReposeRun) -> Result<ReposeOutcome> {
-    run_repose_kept(run, None)
+    run_repose_kept(run, None, &mut |_, _| {})
 }
 
 /// What the phases finished so far have measured; kept with the world at each phase's end.
@@ -141,10 +141,21 @@ impl KeptPhases<'_> {
     }
 }
 
+/// Typical shares of a quick run's time before the lift and before the rest phase (progress
+/// fractions; the phases end on criteria, so their lengths are known only afterwards).
+const LIFT_STARTS_AT: f64 = 0.4;
+const REST_STARTS_AT: f64 = 0.6;
+
 /// [`run_repose`], keeping the world at the end of each phase in `finished` and starting from
-/// the latest phase it holds for this run: an interrupted run continues bit for bit.
-pub fn run_repose_kept(run: &ReposeRun, finished: Option<&FinishedRuns>) -> Result<ReposeOutcome> {
+/// the latest phase it holds for this run (an interrupted run continues bit for bit), with
+/// `progress(phase, fraction)` at the start of each phase.
+pub fn run_repose_kept(
+    run: &ReposeRun,
+    finished: Option<&FinishedRuns>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<ReposeOutcome> {
     let preset = &run.preset;
+    progress("fill and settle", 0.0);
     let apparatus = repose_scenario(run)?;
     let kept = KeptPhases {
         store: finished,
@@ -162,6 +173,7 @@ pub fn run_repose_kept(run: &ReposeRun, finished: Option<&FinishedRuns>) -> Resu
         kept.keep("settled", &world, &state)?;
     }
     if state.lift_end_s.is_none() {
+        progress("lift", LIFT_STARTS_AT);
         let (tube, r_max) = (apparatus.tube.clone(), apparatus.r_max_m);
         state.lift_end_s = Some(lift_tube(&mut world, preset, tube, r_max, check_steps)?);
         kept.keep("lifted", &world, &state)?;
@@ -172,6 +184,7 @@ pub fn run_repose_kept(run: &ReposeRun, finished: Option<&FinishedRuns>) -> Resu
         ..ReposeOptions::default()
     };
     if state.rest.is_none() {
+        progress("come to rest", REST_STARTS_AT);
         let r_min = apparatus.r_min_m;
         state.rest = Some(come_to_rest(
             &mut world,
