@@ -151,7 +151,7 @@ fn an_inline_mesh_is_placed_and_moves_from_its_body_frame() {
     let expected = 0.005 + 10.0 * world.time_step();
     // Ten steps of v dt added to the placement: ten roundings of a sum near 5 mm.
     assert!((z(&world) - expected).abs() < 1e-17, "{}", z(&world));
-    let broken = format!("{PLATE}").replace("[0, 2, 3]", "[0, 2, 7]");
+    let broken = PLATE.replace("[0, 2, 3]", "[0, 2, 7]");
     assert!(Scenario::from_toml_str(&scenario("", &broken, 0.005)).is_err());
 }
 
