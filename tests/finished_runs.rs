@@ -227,3 +227,68 @@ fn repose_resumes_in_its_folder_and_refuses_it_otherwise() {
     );
     assert_eq!(std::fs::read(dir.join("pile.csv")).unwrap(), pile);
 }
+
+/// The swing keeps its analysed flank samples and fits, not its raw per-triangle rows.
+#[test]
+fn a_swing_is_kept_as_its_result_and_read_back_bit_for_bit() {
+    use sandfish::study::experiments::swing::{SwingResult, run_swing};
+    let dir = fresh_dir("swing");
+    let store = FinishedRuns::in_folder(&dir);
+    let mut p = small_preset();
+    let bed = settle_bed(&p.bin, &mut |_, _| {}).unwrap();
+    p.swing_bin = p.bin.clone();
+    p.swing_duration_s = 0.004;
+    p.swing_analysis_start_s = 0.0;
+    p.swing_ramp_s = 0.002;
+    let model = p.bin.soil_model().unwrap();
+    let swing = || {
+        run_swing(
+            &p,
+            &bed,
+            &model,
+            (None, Some(store.clone())),
+            &mut |_, _| {},
+        )
+    };
+    let bits = |r: &SwingResult| {
+        let samples = r.samples.iter().flat_map(|&(t, l, r)| [t, l, r]);
+        samples
+            .chain([r.left.mean_pa, r.right.amplitude_pa, r.phase_difference_deg])
+            .map(f64::to_bits)
+            .collect::<Vec<_>>()
+    };
+    let first = swing().unwrap();
+    let kept = records(&dir, "swing_");
+    assert_eq!(kept.len(), 1);
+    assert!(
+        records(&dir, "tool_").is_empty(),
+        "the raw swing record was kept"
+    );
+    // 78 samples and the fits: kilobytes, where the raw rows are megabytes.
+    assert!(std::fs::metadata(&kept[0]).unwrap().len() < 100_000);
+    assert_eq!(bits(&swing().unwrap()), bits(&first));
+}
+
+/// `reproduce -o DIR` into a used folder is refused at once, before any simulation.
+#[test]
+fn reproduce_refuses_a_used_folder_without_resume_or_force() {
+    let dir = fresh_dir("reproduce_cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("report.md"), "an earlier report").unwrap();
+    let started = std::time::Instant::now();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sandfish"))
+        .args(["reproduce", "-o", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{message}");
+    assert!(
+        message.contains("--resume") && message.contains("--force"),
+        "{message}"
+    );
+    assert!(started.elapsed().as_secs_f64() < 2.0);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("report.md")).unwrap(),
+        "an earlier report"
+    );
+}

@@ -13,6 +13,7 @@ use crate::Result;
 use crate::engine::geometry::TriangleMesh;
 use crate::engine::geometry::motion::{Motion, TravellingWave};
 use crate::engine::geometry::shapes::sandfish_body::{SandfishBodyParams, sandfish_body};
+use crate::engine::record::hash::fnv1a_64;
 use crate::study::calibration::anova::f_upper_tail;
 
 /// Length of the analysed front flank segment, in wavelengths (the phase span of its
@@ -20,7 +21,7 @@ use crate::study::calibration::anova::f_upper_tail;
 pub const FLANK_SEGMENT_WAVELENGTHS: f64 = 0.25;
 
 /// Flank pressures of one swing run and their periodicity analysis.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SwingResult {
     /// Wave frequency v/λ (Hz).
     pub wave_frequency_hz: f64,
@@ -41,7 +42,7 @@ pub struct SwingResult {
 }
 
 /// Sinusoid fitted to one flank's pressure.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FlankFit {
     /// Frequency maximising the explained variance of a + b cos 2πft + c sin 2πft (Hz).
     pub dominant_frequency_hz: f64,
@@ -202,7 +203,7 @@ fn swing_spec(
     bed: &SettledBed,
     body_length_m: f64,
     wave: TravellingWave,
-    outputs: (Option<VtkOutput>, Option<FinishedRuns>),
+    vtk: Option<VtkOutput>,
 ) -> ToolRunSpec {
     ToolRunSpec {
         start_offset_m: Vector3::new(
@@ -219,8 +220,10 @@ fn swing_spec(
         window_s: (0.0, preset.swing_duration_s),
         triangle_every: 4,
         keep_triangle_rows: true,
-        vtk: outputs.0,
-        finished: outputs.1,
+        vtk,
+        // The swing keeps its analysed result ([`run_swing`]), not the raw record: its
+        // per-triangle rows are about 280 MB at quick scale.
+        finished: None,
     }
 }
 
@@ -290,6 +293,29 @@ pub fn run_swing(
     outputs: (Option<VtkOutput>, Option<FinishedRuns>),
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<SwingResult> {
+    let (vtk, finished) = outputs;
+    let Some(store) = finished else {
+        return swing_in_bed(preset, bed, model, vtk, progress);
+    };
+    // Everything the result depends on: the preset (body, wave, run), the soil and the bed.
+    let inputs = format!(
+        "{preset:?} {model:?} {:016x}",
+        fnv1a_64(bed.to_text().as_bytes())
+    );
+    let key = fnv1a_64(inputs.as_bytes());
+    store.simulation("swing", key, || {
+        swing_in_bed(preset, bed, model, vtk, progress)
+    })
+}
+
+/// [`run_swing`] without a store.
+fn swing_in_bed(
+    preset: &ToolPreset,
+    bed: &SettledBed,
+    model: &SoilModel,
+    vtk: Option<VtkOutput>,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<SwingResult> {
     let params = body_params(preset);
     let body = sandfish_body(&params)?.mesh;
     let wave = TravellingWave {
@@ -300,7 +326,7 @@ pub fn run_swing(
         ramp_s: preset.swing_ramp_s,
     };
     let f0 = preset.wave_speed_m_s / params.wavelength_m;
-    let spec = swing_spec(preset, bed, params.body_length_m, wave, outputs);
+    let spec = swing_spec(preset, bed, params.body_length_m, wave, vtk);
     let rec = run_tool(bed, model, &body, &spec, progress)?;
     let flanks = front_flanks(&body, params.wavelength_m);
     let (samples, contact_fraction) = flank_samples(&rec, &body, &flanks);
