@@ -64,7 +64,7 @@ fn wall(
             motion,
         } => {
             let mesh = named(wedge(path, *alpha_deg)?)?;
-            mesh_wall(path, mesh, placement, motion, mat(material)?)
+            mesh_wall(path, mesh, placement, motion, (mat(material)?, false))
         }
         GeometryEntry::SerratedWedge {
             material,
@@ -73,7 +73,7 @@ fn wall(
             motion,
         } => {
             let mesh = named(serrated_wedge(path, variant)?)?;
-            mesh_wall(path, mesh, placement, motion, mat(material)?)
+            mesh_wall(path, mesh, placement, motion, (mat(material)?, false))
         }
         GeometryEntry::SandfishBody {
             material,
@@ -81,7 +81,7 @@ fn wall(
             motion,
         } => {
             let mesh = named(NamedShape::SandfishBody)?;
-            mesh_wall(path, mesh, placement, motion, mat(material)?)
+            mesh_wall(path, mesh, placement, motion, (mat(material)?, false))
         }
         GeometryEntry::Cylinder {
             material,
@@ -89,14 +89,14 @@ fn wall(
             motion,
         } => {
             let mesh = named(NamedShape::Cylinder)?;
-            mesh_wall(path, mesh, placement, motion, mat(material)?)
+            mesh_wall(path, mesh, placement, motion, (mat(material)?, false))
         }
         GeometryEntry::Bin {
             material,
             placement,
         } => {
             let mesh = named(NamedShape::Bin)?;
-            mesh_wall(path, mesh, placement, &None, mat(material)?)
+            mesh_wall(path, mesh, placement, &None, (mat(material)?, false))
         }
         GeometryEntry::Mesh {
             material,
@@ -107,7 +107,7 @@ fn wall(
         } => {
             let vertices = vertices_m.iter().map(|&v| v3(v)).collect();
             let mesh = TriangleMesh::new(path, vertices, triangles.clone())?;
-            placed_mesh_wall(path, mesh, placement, motion, mat(material)?)
+            mesh_wall(path, mesh, placement, motion, (mat(material)?, true))
         }
         GeometryEntry::Stl {
             material,
@@ -117,7 +117,7 @@ fn wall(
             motion,
         } => {
             let mesh = stl_mesh(path, base_dir, file, unit, stl_bytes)?;
-            mesh_wall(path, mesh, placement, motion, mat(material)?)
+            mesh_wall(path, mesh, placement, motion, (mat(material)?, false))
         }
     }
 }
@@ -206,40 +206,25 @@ fn stl_mesh(
 
 /// A mesh wall of `material`: the mesh as generated or read is the body frame, placed in the
 /// world at x = R b + T by `placement`. A rigid mesh's vertices are moved to the placement (its
-/// rigid motion then starts from R = I, T = 0); a deforming mesh keeps the body frame, where
-/// its travelling wave acts, so the placement does not change the wave's phase or direction.
+/// rigid motion then starts from R = I, T = 0) unless `keep_body_frame` (the inline `mesh`
+/// kind); a deforming mesh keeps the body frame, where its travelling wave acts, so the
+/// placement does not change the wave's phase or direction.
 fn mesh_wall(
     path: &str,
     mut mesh: TriangleMesh,
     placement: &Placement,
     motion: &Option<MotionEntry>,
-    material: usize,
+    (material, keep_body_frame): (usize, bool),
 ) -> Result<Wall> {
     let (rotation, translation) = placement_transform(path, placement)?;
     let (rigid, deformation) = motions(path, motion, true)?;
-    let shape = if matches!(deformation, Motion::Fixed) {
+    let shape = if !keep_body_frame && matches!(deformation, Motion::Fixed) {
         mesh.transform(&rotation, &translation);
         WallShape::mesh(mesh, deformation)
     } else {
         WallShape::mesh_placed(mesh, deformation, rotation, translation)
     }
     .map_err(|e| at(path, e))?;
-    Ok(Wall::new(shape, material).with_motion(rigid))
-}
-
-/// A mesh wall of `material` whose coordinates stay its body frame for any motion, placed at
-/// x = R b + T by `placement`.
-fn placed_mesh_wall(
-    path: &str,
-    mesh: TriangleMesh,
-    placement: &Placement,
-    motion: &Option<MotionEntry>,
-    material: usize,
-) -> Result<Wall> {
-    let (rotation, translation) = placement_transform(path, placement)?;
-    let (rigid, deformation) = motions(path, motion, true)?;
-    let shape = WallShape::mesh_placed(mesh, deformation, rotation, translation)
-        .map_err(|e| at(path, e))?;
     Ok(Wall::new(shape, material).with_motion(rigid))
 }
 
