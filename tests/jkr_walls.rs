@@ -4,6 +4,10 @@
 //! path of `engine::world::interaction`). A wall law that skipped the attraction, the damping
 //! or the hysteretic bond for one wall kind fails here.
 
+#[path = "support/table9_materials.rs"]
+mod table9_materials;
+use table9_materials::SOIL_AND_STEEL;
+
 use sandfish::engine::scenario::Scenario;
 use sandfish::engine::world::World;
 
@@ -25,17 +29,7 @@ max_impact_velocity_m_s = 1.0
 [run]
 steps = 1
 
-[[materials]]
-name = "soil"
-shear_modulus_pa = 20.0e6
-poisson_ratio = 0.4
-density_kg_m3 = 2100.0
-
-[[materials]]
-name = "steel"
-shear_modulus_pa = 79.0e9
-poisson_ratio = 0.3
-density_kg_m3 = 7850.0
+{SOIL_AND_STEEL}
 
 [[interactions]]
 materials = ["soil", "soil"]

@@ -3,6 +3,10 @@
 //! `guards.max_initial_overlap_fraction`, the inline `mesh` geometry and a travelling wave's
 //! `ramp_s` (docs/scenario-format.md). Each is honoured, and each bad value is refused by its key.
 
+#[path = "support/table9_materials.rs"]
+mod table9_materials;
+use table9_materials::SOIL_AND_STEEL;
+
 use sandfish::SandfishError;
 use sandfish::engine::scenario::Scenario;
 use sandfish::engine::walls::WallShape;
@@ -26,17 +30,7 @@ rayleigh_fraction = 0.2
 [run]
 steps = 20
 
-[[materials]]
-name = "soil"
-shear_modulus_pa = 20.0e6
-poisson_ratio = 0.4
-density_kg_m3 = 2100.0
-
-[[materials]]
-name = "steel"
-shear_modulus_pa = 79.0e9
-poisson_ratio = 0.3
-density_kg_m3 = 7850.0
+{SOIL_AND_STEEL}
 
 [[interactions]]
 materials = ["soil", "soil"]
